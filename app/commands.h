@@ -1,0 +1,7 @@
+// Subcommands that orchestrate several modules: run (simulate, render, report), merge, verify.
+#pragma once
+#include "app/cli_context.h"
+
+namespace talus::app {
+void register_run_commands(CLI::App& app, cli::Context& ctx);
+}

@@ -1,0 +1,8 @@
+// Public interface of the regression checker (issue 6).
+#pragma once
+#include "app/cli_context.h"
+
+namespace talus::check {
+// adds `talus check RUN_DIR --baseline BASE_DIR [--update]`
+void register_cli(CLI::App& app, cli::Context& ctx);
+}  // namespace talus::check

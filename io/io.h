@@ -1,0 +1,84 @@
+// Files in and out of talus: checked writes, staged run folders committed atomically,
+// JSON documents that know where each value came from, CSV tables, SHA-256, signals.
+#pragma once
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "io/errors.h"
+
+namespace talus::io {
+
+// --- files -----------------------------------------------------------------
+// writes the whole file (tmp + fsync + rename); any failure (ENOSPC, EFBIG, EACCES) throws IoError naming the path
+void write_file(const std::filesystem::path& path, std::string_view data);
+// reads a whole file; missing/unreadable -> MissingInputError naming the path
+std::string read_file(const std::filesystem::path& path);
+
+// --- JSON with positions ---------------------------------------------------
+// A parsed JSON document that can say where each value sits in its file.
+// Parsing rejects syntax errors (file:line:col), trailing garbage, duplicate keys, nesting deeper
+// than 256, and non-finite numbers, throwing ConfigError.
+class JsonDoc {
+ public:
+  static JsonDoc parse(std::string text, std::string file_name);
+  static JsonDoc load(const std::filesystem::path& path);  // MissingInputError if unreadable
+  const nlohmann::json& root() const { return root_; }
+  const std::string& file() const { return file_; }
+  // "file:line:col: /json/pointer" of the value at `ptr` (or of its nearest existing parent)
+  std::string where(const nlohmann::json::json_pointer& ptr) const;
+
+ private:
+  nlohmann::json root_;
+  std::string file_;
+  std::vector<std::pair<std::string, std::pair<int, int>>> positions_;  // pointer -> (line, col)
+};
+
+// --- CSV -------------------------------------------------------------------
+struct Table {
+  std::vector<std::string> columns;
+  std::vector<std::vector<double>> rows;  // rows[i][j] = value of columns[j] in row i
+  int column(std::string_view name) const;  // index or -1
+  std::vector<double> series(std::string_view name) const;  // throws ConfigError if missing
+};
+// reads a numeric CSV with one header line; a malformed file throws ConfigError naming file:line
+Table read_csv(const std::filesystem::path& path);
+
+// --- hashes ----------------------------------------------------------------
+std::string sha256_hex(std::string_view data);
+std::string sha256_file(const std::filesystem::path& path);
+
+// --- staged run folders ------------------------------------------------------
+// Everything of a run is written into a staging folder beside the target; commit() adds the
+// file list (path, size, SHA-256) to manifest.json and renames the staging folder into place,
+// so an existing run folder is never modified until its replacement is complete.
+class StagedRun {
+ public:
+  explicit StagedRun(std::filesystem::path target);  // CantCreateError if not creatable
+  StagedRun(const StagedRun&) = delete;
+  StagedRun& operator=(const StagedRun&) = delete;
+  ~StagedRun();  // not committed: the staging folder is removed
+  const std::filesystem::path& dir() const { return staging_; }
+  const std::filesystem::path& target() const { return target_; }
+  void commit();
+
+ private:
+  std::filesystem::path target_, staging_;
+  bool committed_ = false;
+};
+
+// adds the "files" list (every file under dir except manifest.json: path, size, sha256) to dir/manifest.json
+void write_file_list(const std::filesystem::path& dir);
+// re-checks every file of manifest.json's "files"; prints problems to stderr; returns true if all match
+bool verify_run(const std::filesystem::path& dir);
+
+// --- signals -----------------------------------------------------------------
+// SIGINT/SIGTERM set a flag instead of killing the process; long loops poll interrupted()
+void install_signal_handlers();
+bool interrupted();
+
+}  // namespace talus::io

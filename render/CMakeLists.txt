@@ -1,0 +1,5 @@
+# owned by the renderer work (issue 4)
+file(GLOB TALUS_RENDER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_library(talus_render STATIC ${TALUS_RENDER_SOURCES})
+target_include_directories(talus_render PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(talus_render PUBLIC talus_io CLI11::CLI11)

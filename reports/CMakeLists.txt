@@ -1,0 +1,5 @@
+# owned by the report work (issue 5)
+file(GLOB TALUS_REPORTS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_library(talus_reports STATIC ${TALUS_REPORTS_SOURCES})
+target_include_directories(talus_reports PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(talus_reports PUBLIC talus_io CLI11::CLI11)
