@@ -15,6 +15,8 @@ namespace talus::io {
 
 // --- files -----------------------------------------------------------------
 // writes the whole file (tmp + fsync + rename); any failure (ENOSPC, EFBIG, EACCES) throws IoError naming the path
+// ("cannot write PATH: strerror"); missing parent folders are created; an existing file is
+// replaced only once the new content is complete on disk. SIGXFSZ is ignored from the first call.
 void write_file(const std::filesystem::path& path, std::string_view data);
 // reads a whole file; missing/unreadable -> MissingInputError naming the path
 std::string read_file(const std::filesystem::path& path);
@@ -29,7 +31,8 @@ class JsonDoc {
   static JsonDoc load(const std::filesystem::path& path);  // MissingInputError if unreadable
   const nlohmann::json& root() const { return root_; }
   const std::string& file() const { return file_; }
-  // "file:line:col: /json/pointer" of the value at `ptr` (or of its nearest existing parent)
+  // "file:line:col: /json/pointer": the pointer as given, at the position (1-based, columns in
+  // UTF-8 code points) of its value, or of its nearest existing parent's value; the root is "/"
   std::string where(const nlohmann::json::json_pointer& ptr) const;
 
  private:
@@ -47,6 +50,8 @@ struct Table {
 };
 // reads a numeric CSV with one header line; a malformed file throws ConfigError naming file:line
 Table read_csv(const std::filesystem::path& path);
+// the same from text in memory; `file` only names it in messages
+Table parse_csv(std::string_view text, std::string file);
 
 // --- hashes ----------------------------------------------------------------
 std::string sha256_hex(std::string_view data);
@@ -75,10 +80,17 @@ class StagedRun {
 void write_file_list(const std::filesystem::path& dir);
 // re-checks every file of manifest.json's "files"; prints problems to stderr; returns true if all match
 bool verify_run(const std::filesystem::path& dir);
+// tidies up after runs of `target` killed by SIGKILL or a crash: removes `.NAME.staging-PID`
+// folders of dead processes and restores `.NAME.old-PID` to NAME if NAME is missing (only possible
+// on filesystems without RENAME_EXCHANGE). Returns what it did, one line per folder.
+// Not called automatically: a pid names a process on this host only (shared filesystems!).
+std::vector<std::string> recover_stale_runs(const std::filesystem::path& target);
 
 // --- signals -----------------------------------------------------------------
 // SIGINT/SIGTERM set a flag instead of killing the process; long loops poll interrupted()
 void install_signal_handlers();
 bool interrupted();
+// resets the flag (tests; a program that goes on after handling an interruption)
+void clear_interrupted();
 
 }  // namespace talus::io

@@ -1,0 +1,265 @@
+// Staged run folders: written beside the target under a dot-name, marked INCOMPLETE, listed
+// (path, size, SHA-256) in manifest.json and swapped into place only when complete.
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/stat.h>
+#include <stdio.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <map>
+
+#include "io/io.h"
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace talus::io {
+
+namespace {
+
+const char* const kMarker = "INCOMPLETE";
+
+fs::path normalized_target(const fs::path& target) {
+  fs::path t = fs::absolute(target).lexically_normal();
+  if (t.filename().empty()) t = t.parent_path();  // "out/" -> "out"
+  return t;
+}
+
+void sync_dir(const fs::path& dir) {
+  int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd >= 0) {
+    ::fsync(fd);
+    ::close(fd);
+  }
+}
+
+// every regular file under dir, relative with '/', sorted by path (byte order)
+std::vector<std::string> list_files(const fs::path& dir) {
+  std::vector<std::string> out;
+  std::error_code ec;
+  for (fs::recursive_directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    if (!it->is_regular_file(ec) || it->is_symlink(ec)) continue;
+    out.push_back(it->path().lexically_relative(dir).generic_string());
+  }
+  if (ec) throw MissingInputError("cannot list " + dir.string() + ": " + ec.message());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+bool pid_alive(long pid) { return pid > 0 && (::kill(static_cast<pid_t>(pid), 0) == 0 || errno == EPERM); }
+
+}  // namespace
+
+// --- StagedRun ---------------------------------------------------------------------------------
+
+StagedRun::StagedRun(fs::path target) : target_(normalized_target(target)) {
+  const fs::path parent = target_.parent_path();
+  const std::string name = target_.filename().string();
+  std::error_code ec;
+  fs::create_directories(parent, ec);
+  if (ec || !fs::is_directory(parent))
+    throw CantCreateError("cannot create output folder " + target_.string() + ": cannot create " +
+                          parent.string() + ": " + (ec ? ec.message() : "not a folder"));
+  if (fs::exists(fs::symlink_status(target_)) && !fs::is_directory(fs::symlink_status(target_)))
+    throw CantCreateError("cannot create output folder " + target_.string() +
+                          ": it exists and is not a folder");
+  staging_ = parent / ("." + name + ".staging-" + std::to_string(::getpid()));
+  fs::remove_all(staging_, ec);  // left by an earlier StagedRun of this process (or a dead one with our pid)
+  if (::mkdir(staging_.c_str(), 0777) != 0)
+    throw CantCreateError("cannot create output folder " + target_.string() + ": cannot create " +
+                          staging_.string() + ": " + std::strerror(errno));
+  try {
+    write_file(staging_ / kMarker,
+               "talus is writing this run (pid " + std::to_string(::getpid()) +
+                   "); it is not a complete run folder\n");
+  } catch (const IoError& e) {
+    fs::remove_all(staging_, ec);
+    throw CantCreateError("cannot create output folder " + target_.string() + ": " + e.what());
+  }
+}
+
+StagedRun::~StagedRun() {
+  if (committed_) return;
+  std::error_code ec;
+  fs::remove_all(staging_, ec);
+}
+
+void StagedRun::commit() {
+  if (committed_) throw Error("StagedRun::commit called twice for " + target_.string());
+  const fs::path parent = target_.parent_path();
+  const fs::path old = parent / ("." + target_.filename().string() + ".old-" + std::to_string(::getpid()));
+  auto fail = [&](const std::string& what, int err) {
+    throw IoError("cannot commit " + target_.string() + ": " + what + ": " + std::strerror(err));
+  };
+  // the marker goes first, so that the file list does not name it
+  if (::unlink((staging_ / kMarker).c_str()) != 0 && errno != ENOENT)
+    fail("cannot remove " + (staging_ / kMarker).string(), errno);
+  write_file_list(staging_);
+  sync_dir(staging_);
+
+  std::error_code ec;
+  if (fs::exists(fs::symlink_status(target_))) {
+    fs::remove_all(old, ec);
+    // preferred: swap the two folders atomically, so that the target path always holds a
+    // complete run (old or new); then move the old one aside and remove it
+    if (::renameat2(AT_FDCWD, staging_.c_str(), AT_FDCWD, target_.c_str(), RENAME_EXCHANGE) == 0) {
+      if (::rename(staging_.c_str(), old.c_str()) != 0) fail("cannot move the previous run aside", errno);
+    } else {
+      // filesystems without RENAME_EXCHANGE: target -> old, staging -> target. A crash between
+      // the two leaves no folder at the target path (never a half-written one); the previous
+      // run is then at `.NAME.old-PID` (see recover_stale_runs)
+      if (::rename(target_.c_str(), old.c_str()) != 0) fail("cannot move the previous run aside", errno);
+      if (::rename(staging_.c_str(), target_.c_str()) != 0) {
+        const int err = errno;
+        ::rename(old.c_str(), target_.c_str());  // put the previous run back
+        fail("cannot rename " + staging_.string(), err);
+      }
+    }
+    sync_dir(parent);
+    committed_ = true;
+    fs::remove_all(old, ec);  // a failure here leaves only a dot-folder behind
+  } else {
+    if (::rename(staging_.c_str(), target_.c_str()) != 0) fail("cannot rename " + staging_.string(), errno);
+    sync_dir(parent);
+    committed_ = true;
+  }
+}
+
+std::vector<std::string> recover_stale_runs(const fs::path& target) {
+  const fs::path t = normalized_target(target);
+  const fs::path parent = t.parent_path();
+  const std::string staging_prefix = "." + t.filename().string() + ".staging-";
+  const std::string old_prefix = "." + t.filename().string() + ".old-";
+  std::vector<std::string> done;
+  std::error_code ec;
+  std::vector<fs::path> entries;
+  for (fs::directory_iterator it(parent, ec), end; !ec && it != end; it.increment(ec))
+    entries.push_back(it->path());
+  std::sort(entries.begin(), entries.end());
+  auto pid_of = [](const std::string& name, const std::string& prefix) -> long {
+    if (name.rfind(prefix, 0) != 0 || name.size() == prefix.size()) return -1;
+    const std::string digits = name.substr(prefix.size());
+    if (digits.find_first_not_of("0123456789") != std::string::npos || digits.size() > 9) return -1;
+    return std::stol(digits);
+  };
+  for (const fs::path& p : entries) {
+    const std::string name = p.filename().string();
+    long pid = pid_of(name, staging_prefix);
+    if (pid > 0 && pid != ::getpid() && !pid_alive(pid)) {
+      if (fs::remove_all(p, ec) > 0 && !ec) done.push_back("removed " + p.string());
+      continue;
+    }
+    pid = pid_of(name, old_prefix);
+    if (pid > 0 && pid != ::getpid() && !pid_alive(pid)) {
+      if (!fs::exists(fs::symlink_status(t))) {
+        if (::rename(p.c_str(), t.c_str()) == 0) done.push_back("restored " + t.string() + " from " + p.string());
+      } else if (fs::remove_all(p, ec) > 0 && !ec) {
+        done.push_back("removed " + p.string());
+      }
+    }
+  }
+  return done;
+}
+
+// --- file lists --------------------------------------------------------------------------------
+
+void write_file_list(const fs::path& dir) {
+  const fs::path manifest = dir / "manifest.json";
+  json root = json::object();
+  if (fs::exists(manifest)) {
+    root = JsonDoc::load(manifest).root();
+    if (!root.is_object())
+      throw ConfigError(manifest.string() + ":1:1: /: expected an object, got " + std::string(root.type_name()));
+  }
+  json files = json::array();
+  for (const std::string& rel : list_files(dir)) {
+    if (rel == "manifest.json") continue;
+    const fs::path p = dir / rel;
+    std::error_code ec;
+    const auto size = fs::file_size(p, ec);
+    if (ec) throw MissingInputError("cannot read " + p.string() + ": " + ec.message());
+    files.push_back({{"path", rel}, {"size", size}, {"sha256", sha256_file(p)}});
+  }
+  root["files"] = std::move(files);
+  std::string text;
+  try {
+    text = root.dump(2) + "\n";
+  } catch (const json::type_error& e) {  // a file name that is not UTF-8
+    throw IoError("cannot write " + manifest.string() + ": " + e.what());
+  }
+  write_file(manifest, text);
+}
+
+bool verify_run(const fs::path& dir) {
+  const fs::path manifest = dir / "manifest.json";
+  const JsonDoc doc = JsonDoc::load(manifest);
+  const json& root = doc.root();
+  auto problem = [&](const std::string& what) { std::fprintf(stderr, "%s\n", what.c_str()); };
+  if (!root.is_object() || !root.contains("files") || !root["files"].is_array()) {
+    problem(doc.where(json::json_pointer("/files")) + ": expected a list of files, got " +
+            (root.is_object() && root.contains("files") ? root["files"].type_name() : "nothing"));
+    return false;
+  }
+  bool ok = true;
+  std::map<std::string, bool> listed;
+  const json& files = root["files"];
+  for (size_t i = 0; i < files.size(); ++i) {
+    const json& e = files[i];
+    const json::json_pointer ptr("/files/" + std::to_string(i));
+    if (!e.is_object() || !e.contains("path") || !e["path"].is_string() || !e.contains("size") ||
+        !e["size"].is_number_unsigned() || !e.contains("sha256") || !e["sha256"].is_string()) {
+      problem(doc.where(ptr) + ": expected {\"path\": string, \"size\": integer, \"sha256\": string}");
+      ok = false;
+      continue;
+    }
+    const std::string rel = e["path"].get<std::string>();
+    const fs::path relp(rel);
+    if (rel.empty() || relp.is_absolute() ||
+        std::any_of(relp.begin(), relp.end(), [](const fs::path& c) { return c == ".."; })) {
+      problem(doc.where(ptr / "path") + ": expected a path inside the run folder, got '" + rel + "'");
+      ok = false;
+      continue;
+    }
+    listed[rel] = true;
+    const fs::path p = dir / relp;
+    std::error_code ec;
+    if (!fs::is_regular_file(p, ec)) {
+      problem(p.string() + ": missing (listed in manifest.json)");
+      ok = false;
+      continue;
+    }
+    const auto size = fs::file_size(p, ec);
+    const auto want_size = e["size"].get<std::uintmax_t>();
+    if (ec || size != want_size) {
+      problem(p.string() + ": size differs: expected " + std::to_string(want_size) + ", got " +
+              (ec ? ec.message() : std::to_string(size)));
+      ok = false;
+      continue;
+    }
+    std::string hash;
+    try {
+      hash = sha256_file(p);
+    } catch (const MissingInputError& err) {
+      problem(err.what());
+      ok = false;
+      continue;
+    }
+    if (hash != e["sha256"].get<std::string>()) {
+      problem(p.string() + ": content differs: expected sha256 " + e["sha256"].get<std::string>() +
+              ", got " + hash);
+      ok = false;
+    }
+  }
+  for (const std::string& rel : list_files(dir)) {
+    if (rel == "manifest.json" || listed.count(rel)) continue;
+    problem((dir / rel).string() + ": extra file (not listed in manifest.json)");
+    ok = false;
+  }
+  return ok;
+}
+
+}  // namespace talus::io
