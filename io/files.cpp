@@ -86,8 +86,10 @@ void write_file(const fs::path& path, std::string_view data) {
   }
   // the temporary name is unique per process and call, and starts with a dot (never listed as output)
   static std::atomic<unsigned long> counter{0};
-  const fs::path tmp = dir / ("." + path.filename().string() + ".tmp-" + std::to_string(::getpid()) +
-                              "-" + std::to_string(counter.fetch_add(1)));
+  std::string tmp_name = ".";
+  tmp_name += path.filename().string();
+  tmp_name += ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(counter.fetch_add(1));
+  const fs::path tmp = dir / tmp_name;
   Fd fd(::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666));
   if (fd.fd < 0) throw_write_error(path, errno);
   int err = write_all(fd.fd, data.data(), data.size());

@@ -422,11 +422,18 @@ SyntaxError describe_syntax_error(std::string_view text, size_t byte, const std:
   if (last_read == std::string::npos) {
     // a whole token nobody expected: point at its first character
     if (rest.rfind("unexpected ", 0) == 0) got = rest.substr(11);
-    if (byte > text.size()) {
-      off = text.size();
-    } else if (!token.empty() && token.find('<') == std::string::npos && token.size() <= byte) {
-      off = byte - token.size();
-    }
+    // nlohmann's token text is reset only for strings and numbers; other tokens have a known size
+    size_t len = 1;  // [ ] { } , :
+    if (got == "'true'" || got == "'null'")
+      len = 4;
+    else if (got == "'false'")
+      len = 5;
+    else if (got == "string literal" || got == "number literal")
+      len = token.size();
+    if (byte > text.size())
+      off = text.size();  // end of input
+    else if (len <= byte)
+      off = byte - len;
   } else {
     // the lexer could not read a token (nlohmann's token text may carry earlier characters, so
     // take it from the file instead)
@@ -443,7 +450,9 @@ SyntaxError describe_syntax_error(std::string_view text, size_t byte, const std:
                c == '-' || c == '.';
       };
       while (start > 0 && word(text[start - 1])) --start;
-      got = "'" + shorten(text.substr(start, off + 1 - start)) + "'";
+      // the word read so far, with the offending character if it is part of the word
+      const size_t end = (off < text.size() && (word(text[off]) || off == start)) ? off + 1 : off;
+      got = "'" + shorten(text.substr(start, end - start)) + "'";
       off = start;
     }
   }
@@ -522,6 +531,7 @@ JsonDoc JsonDoc::load(const std::filesystem::path& path) {
 }
 
 std::string JsonDoc::where(const json::json_pointer& ptr) const {
+  const std::string asked = ptr.empty() ? "/" : ptr.to_string();
   json::json_pointer p = ptr;
   while (true) {
     const std::string key = p.to_string();
@@ -529,11 +539,11 @@ std::string JsonDoc::where(const json::json_pointer& ptr) const {
                                [](const auto& e, const std::string& k) { return e.first < k; });
     if (it != positions_.end() && it->first == key)
       return file_ + ":" + std::to_string(it->second.first) + ":" +
-             std::to_string(it->second.second) + ": " + (key.empty() ? "/" : key);
+             std::to_string(it->second.second) + ": " + asked;
     if (p.empty()) break;
     p = p.parent_pointer();
   }
-  return file_ + ":1:1: /";
+  return file_ + ":1:1: " + asked;
 }
 
 }  // namespace talus::io
