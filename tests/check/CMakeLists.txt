@@ -1,0 +1,6 @@
+# owned by the regression-check work (issue 6)
+pkg_check_modules(TALUS_CHECK_TEST_AV REQUIRED IMPORTED_TARGET libavformat libavcodec libavutil libswscale)
+add_executable(check_test check_test.cc video_writer.cc)
+target_link_libraries(check_test PRIVATE talus_check talus_io GTest::gtest_main PkgConfig::TALUS_CHECK_TEST_AV)
+target_compile_definitions(check_test PRIVATE TALUS_BINARY="${PROJECT_BINARY_DIR}/talus")
+gtest_discover_tests(check_test DISCOVERY_TIMEOUT 60)
