@@ -364,16 +364,19 @@ struct Checker {
 
   void compare_video(const std::string& id, const std::string& rel_a, const std::string& rel_b) {
     const fs::path pa = run.root / rel_a, pb = base.root / rel_b;
-    int na = count_video_frames(pa), nb = count_video_frames(pb);
-    if (na != nb) {
+    VideoSample va = sample_video(pa, settings.video_frames), vb = sample_video(pb, settings.video_frames);
+    if (va.frame_count != vb.frame_count) {
       auto& d = add("fail", "video_frames", id, rel_a,
-                    rel_a + ": " + std::to_string(na) + " frames, baseline " + std::to_string(nb));
-      d.a = na;
-      d.b = nb;
+                    rel_a + ": " + std::to_string(va.frame_count) + " frames, baseline " + std::to_string(vb.frame_count));
+      d.a = va.frame_count;
+      d.b = vb.frame_count;
     }
-    std::vector<int> idx = sample_indices(std::min(na, nb), settings.video_frames);
-    std::vector<Image> fa = decode_video_frames(pa, idx), fb = decode_video_frames(pb, idx);
-    for (size_t k = 0; k < idx.size() && k < fa.size() && k < fb.size(); ++k) compare_image(id, rel_a, fa[k], fb[k], idx[k]);
+    // the sampled frames present in both (all of them unless the frame counts differ)
+    for (size_t kb = 0; kb < vb.indices.size(); ++kb) {
+      auto it = std::find(va.indices.begin(), va.indices.end(), vb.indices[kb]);
+      if (it == va.indices.end()) continue;
+      compare_image(id, rel_a, va.frames[static_cast<size_t>(it - va.indices.begin())], vb.frames[kb], vb.indices[kb]);
+    }
   }
 
   // --- one case ---------------------------------------------------------------------------------

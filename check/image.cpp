@@ -174,6 +174,42 @@ std::vector<Image> decode_video_frames(const fs::path& path, const std::vector<i
   return out;
 }
 
+VideoSample sample_video(const fs::path& path, int n) {
+  // demux only: the packet count of the video stream
+  int packets = 0;
+  {
+    AVFormatContext* raw = nullptr;
+    int err = avformat_open_input(&raw, path.c_str(), nullptr, nullptr);
+    if (err < 0) {
+      std::error_code ec;
+      if (!fs::is_regular_file(path, ec)) throw MissingInputError(path.string() + ": cannot open video");
+      throw ConfigError(path.string() + ": cannot open video (" + av_message(err) + ")");
+    }
+    std::unique_ptr<AVFormatContext, FormatCloser> fmt(raw);
+    if ((err = avformat_find_stream_info(fmt.get(), nullptr)) < 0)
+      throw ConfigError(path.string() + ": no stream information (" + av_message(err) + ")");
+    int stream = av_find_best_stream(fmt.get(), AVMEDIA_TYPE_VIDEO, -1, -1, nullptr, 0);
+    if (stream < 0) throw ConfigError(path.string() + ": no video stream");
+    std::unique_ptr<AVPacket, PacketFreer> pkt(av_packet_alloc());
+    while (av_read_frame(fmt.get(), pkt.get()) >= 0) {
+      if (pkt->stream_index == stream) ++packets;
+      av_packet_unref(pkt.get());
+    }
+  }
+  VideoSample s;
+  const std::vector<int> wanted = sample_indices(packets, n);
+  size_t next = 0;
+  s.frame_count = decode_frames(path, [&](int index, const AVFrame* f) {
+    while (next < wanted.size() && wanted[next] == index) {
+      s.frames.push_back(to_rgba(f, path));
+      s.indices.push_back(index);
+      ++next;
+    }
+    return true;  // to the end: the frame count
+  });
+  return s;
+}
+
 std::vector<int> sample_indices(int count, int n) {
   std::vector<int> out;
   if (count <= 0 || n <= 0) return out;

@@ -26,6 +26,14 @@ int count_video_frames(const std::filesystem::path& path);
 // decodes the frames with the given indices (ascending, 0-based) to RGBA8 (alpha 255);
 // indices past the end are left out of the result
 std::vector<Image> decode_video_frames(const std::filesystem::path& path, const std::vector<int>& indices);
+// one pass over a video: `n` evenly spaced frames (chosen from the packet count), decoded, and
+// the number of frames the decoder produced
+struct VideoSample {
+  int frame_count = 0;
+  std::vector<int> indices;   // of the frames in `frames`
+  std::vector<Image> frames;
+};
+VideoSample sample_video(const std::filesystem::path& path, int n);
 // `n` evenly spaced indices in [0, count): first and last included, all when count <= n
 std::vector<int> sample_indices(int count, int n);
 
