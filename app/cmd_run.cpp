@@ -1,0 +1,119 @@
+// talus run / verify: simulate an experiment set into a staged folder, render it, report it,
+// and only then put it in place (docs/LAYOUT.md, README "Nothing lost").
+#include <cstdio>
+#include <filesystem>
+#include <thread>
+
+#include <CLI/CLI.hpp>
+#include <spdlog/sinks/basic_file_sink.h>
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include "app/commands.h"
+#include "io/io.h"
+#include "render/render.h"
+#include "reports/report.h"
+#include "runner/run.h"
+
+namespace talus::app {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path default_experiment() {
+  if (fs::exists("experiments/paper.json")) return "experiments/paper.json";
+  return fs::path(TALUS_SOURCE_DIR) / "experiments" / "paper.json";
+}
+
+struct RunArgs {
+  std::string experiment, out, gl = "osmesa", shard, log_level = "info";
+  std::vector<std::string> studies, cases;
+  bool no_render = false, no_video = false, no_cost = false;
+  int jobs = 0;
+};
+
+int do_run(const RunArgs& a) {
+  spdlog::set_level(spdlog::level::from_str(a.log_level));
+  const fs::path exp_path = a.experiment.empty() ? default_experiment() : fs::path(a.experiment);
+  // everything is validated before any work: the experiment, every case's model, render settings
+  const runner::Experiment ex = runner::load_experiment(exp_path);
+  render::validate_settings(ex.render, exp_path.string());
+  runner::RunOptions opt;
+  opt.studies = a.studies;
+  opt.cases = a.cases;
+  opt.cost = !a.no_cost;
+  opt.jobs = a.jobs > 0 ? a.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  if (!a.shard.empty()) {
+    int k = 0, n = 0;
+    char slash = 0;
+    if (std::sscanf(a.shard.c_str(), "%d%c%d", &k, &slash, &n) != 3 || slash != '/' || n < 1 || k < 1 || k > n)
+      throw UsageError("--shard expects K/N with 1 <= K <= N, got \"" + a.shard + "\"");
+    opt.shard_index = k - 1;
+    opt.shard_count = n;
+  }
+  if (runner::select_cases(ex, opt).empty()) throw UsageError("no case of " + exp_path.string() + " matches --study/--case/--shard");
+  const fs::path out = a.out.empty() ? fs::path("runs") / ex.name : fs::path(a.out);
+
+  io::install_signal_handlers();
+  io::StagedRun staged(out);
+  auto file_sink = std::make_shared<spdlog::sinks::basic_file_sink_mt>((staged.dir() / "run.log").string(), true);
+  file_sink->set_pattern("[%l] %v");  // no timestamps: run.log is part of the run
+  spdlog::default_logger()->sinks().push_back(file_sink);
+  struct SinkGuard {
+    ~SinkGuard() { spdlog::default_logger()->sinks().pop_back(); }
+  } guard;
+  spdlog::info("talus {}: {} -> {}", TALUS_VERSION, exp_path.string(), out.string());
+  const runner::RunSummary sum = runner::run_experiment(ex, staged.dir(), opt);
+  spdlog::info("{} cases, {} failed, numerics {:.3f} s wall", sum.cases, sum.failed, sum.numerics_wall_s);
+  if (io::interrupted()) throw Error("interrupted; the previous contents of " + out.string() + " are untouched");
+  if (!a.no_render) {
+    render::RenderRequest req;
+    req.gl = a.gl;
+    req.video = !a.no_video;
+    nlohmann::json info = render::render_run(staged.dir(), ex.render, req);
+    nlohmann::json manifest = nlohmann::json::parse(io::read_file(staged.dir() / "manifest.json"));
+    manifest["render"] = info;
+    io::write_file(staged.dir() / "manifest.json", manifest.dump(2) + "\n");
+  }
+  if (io::interrupted()) throw Error("interrupted; the previous contents of " + out.string() + " are untouched");
+  reports::write_report(staged.dir());
+  spdlog::default_logger()->flush();
+  staged.commit();
+  std::printf("%s: %d cases (%d failed), report %s\n", out.string().c_str(), sum.cases, sum.failed,
+              (out / "index.html").string().c_str());
+  return sum.failed ? kExitPartial : kExitOk;
+}
+
+}  // namespace
+
+void register_run_commands(CLI::App& app, cli::Context& ctx) {
+  auto a = std::make_shared<RunArgs>();
+  CLI::App* run = app.add_subcommand("run", "Run an experiment set (default experiments/paper.json) into a run folder: "
+                                            "time series, cost, findings, snapshots and videos, and the HTML report");
+  run->add_option("experiment", a->experiment, "experiment file (JSON)");
+  run->add_option("--out,-o", a->out, "run folder to write (default runs/<experiment name>); replaced only when complete");
+  run->add_option("--study", a->studies, "run only this study (repeatable)");
+  run->add_option("--case", a->cases, "run only this case, as ID or STUDY/ID (repeatable)");
+  run->add_option("--jobs,-j", a->jobs, "cases run in parallel (default: the machine's cores)");
+  run->add_option("--shard", a->shard, "run the K-th of N disjoint slices of the cases, as K/N");
+  run->add_flag("--no-render", a->no_render, "skip snapshots and videos");
+  run->add_flag("--no-video", a->no_video, "render snapshots but no videos");
+  run->add_flag("--no-cost", a->no_cost, "skip the cost runs");
+  run->add_option("--gl", a->gl, "OpenGL back end for rendering")->check(CLI::IsMember({"osmesa", "egl"}));
+  run->add_option("--log-level", a->log_level, "trace, debug, info, warn, error")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}));
+  run->callback([a, &ctx] { ctx.exit_code = do_run(*a); });
+
+  auto dir = std::make_shared<std::string>();
+  CLI::App* verify = app.add_subcommand("verify", "Re-check every file of a run folder against the sizes and SHA-256 "
+                                                  "sums in its manifest.json");
+  verify->add_option("run_dir", *dir, "run folder")->required();
+  verify->callback([dir, &ctx] {
+    const bool ok = io::verify_run(*dir);
+    std::printf("%s: %s\n", dir->c_str(), ok ? "all files match the manifest" : "files differ from the manifest");
+    ctx.exit_code = ok ? kExitOk : 1;
+  });
+}
+
+}  // namespace talus::app

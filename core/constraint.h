@@ -1,0 +1,60 @@
+// A kinematic constraint: three pure functions of the state, each writing its own rows.
+//   Φ(q) = 0 (Eq. 1's position constraints), D = ∂Φ/∂q in the velocity space (ṙ, ω) so that
+//   Φ̇ = D v, and γ = -Ḋ v so that D v̇ = γ. Each level must be exactly the time derivative of
+//   the one before; tests/core check D and γ against finite differences.
+#pragma once
+#include <string>
+#include <string_view>
+
+#include <Eigen/Dense>
+
+#include "core/state.h"
+
+namespace talus::core {
+
+class Constraint {
+ public:
+  virtual ~Constraint() = default;
+  virtual std::string_view type() const = 0;
+  virtual int rows() const = 0;
+  // Φ (rows)
+  virtual void phi(const State& s, Eigen::Ref<Eigen::VectorXd> out) const = 0;
+  // D (rows x 6 nb): writes only the columns of the bodies it connects; the caller zeroes the rest
+  virtual void jacobian(const State& s, Eigen::Ref<Eigen::MatrixXd> out) const = 0;
+  // γ = -Ḋ v (rows)
+  virtual void gamma(const State& s, Eigen::Ref<Eigen::VectorXd> out) const = 0;
+
+  std::string name;
+};
+
+// column offsets of body k in D: ṙ_k at 6k, ω_k at 6k+3
+inline int col_r(int k) { return 6 * k; }
+inline int col_w(int k) { return 6 * k + 3; }
+
+// A body-fixed vector (axis or point offset) seen at one instant: value a = A a', rate ȧ = ω × a
+struct MovingVector {
+  Vec3 a, ad;
+  MovingVector(const BodyState& b, const Vec3& a_local) : a(b.A * a_local), ad(b.w.cross(a)) {}
+};
+
+// Row blocks shared by several joints -------------------------------------------------------
+
+// dot-product constraint a_i·a_j = c between a vector of body i and one of body j (Eq. 9):
+//   D = [0, -a_jᵀ ã_i, 0, -a_iᵀ ã_j], γ = -a_iᵀ ω̃_j ȧ_j - a_jᵀ ω̃_i ȧ_i - 2 ȧ_jᵀ ȧ_i
+// adds the row into D(row, :)
+void dot_jacobian(int bi, const MovingVector& ai, int bj, const MovingVector& aj, Eigen::Ref<Eigen::MatrixXd> D, int row);
+double dot_gamma(const BodyState& i, const MovingVector& ai, const BodyState& j, const MovingVector& aj);
+
+// point coincidence P_j - P_i (Eq. 2): D = [-I, s̃_i^P, I, -s̃_j^P], γ = ω̃_i ṡ_i^P - ω̃_j ṡ_j^P
+void point_jacobian(int bi, const Vec3& sPi, int bj, const Vec3& sPj, Eigen::Ref<Eigen::MatrixXd> rows3);
+Vec3 point_gamma(const BodyState& i, const MovingVector& sPi, const BodyState& j, const MovingVector& sPj);
+
+}  // namespace talus::core
+
+namespace talus::core {
+// a global point / vector at the initial configuration expressed in body coordinates
+Vec3 local_point(const Body& b, const Vec3& P);
+Vec3 local_vector(const Body& b, const Vec3& a);
+// two unit vectors perpendicular to a unit vector n and to each other
+void perpendicular_pair(const Vec3& n, Vec3& u, Vec3& w);
+}  // namespace talus::core

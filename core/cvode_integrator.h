@@ -1,0 +1,69 @@
+// The one adapter that owns every SUNDIALS 6.4 call: CVODE BDF with the dense direct linear
+// solver (difference-quotient Jacobian), state y = (q, v, W) where W is the work of the
+// dissipative force elements. Every failed call becomes a SolverError naming the call and
+// CVODE's message; the right-hand side never throws, it returns CVODE's codes.
+#pragma once
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include <Eigen/Dense>
+
+#include "core/system.h"
+
+namespace talus::core {
+
+struct SolverError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+struct SolverSettings {
+  double rtol = 1e-10;
+  double atol = 1e-10;
+  int max_order = 5;
+  long max_steps = 100000;   // per output interval (CVodeSetMaxNumSteps)
+  double max_step = 0.0;     // 0 = no limit
+  double initial_step = 0.0; // 0 = CVODE's estimate
+};
+
+struct SolverCounters {
+  long nfe = 0;     // RHS evaluations by the integrator
+  long nfe_ls = 0;  // RHS evaluations for the difference-quotient Jacobian
+  long nsteps = 0;
+  long nje = 0;     // Jacobian evaluations
+  long netf = 0;    // error-test failures
+  long nni = 0;     // nonlinear iterations
+  long nncf = 0;    // nonlinear convergence failures
+  long bad_states = 0;  // RHS calls refused because the constraint matrix was near singular
+  double last_step = 0.0;
+};
+
+class CvodeIntegrator {
+ public:
+  CvodeIntegrator(System& system, const SolverSettings& settings);
+  ~CvodeIntegrator();
+  CvodeIntegrator(const CvodeIntegrator&) = delete;
+  CvodeIntegrator& operator=(const CvodeIntegrator&) = delete;
+
+  // integrates to exactly t_out (interpolated in CVODE's dense output)
+  void advance_to(double t_out);
+  double t() const { return t_; }
+  int size() const { return n_; }
+  const double* y() const;  // (nq + nv + 1)
+  SolverCounters counters() const;
+
+  // the right-hand side, also used to evaluate accelerations at output instants; returns 0 or 1
+  int rhs(double t, const double* y, double* ydot);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  System& sys_;
+  int n_;
+  double t_ = 0.0;
+  long bad_states_ = 0;
+  State state_;
+  Eigen::VectorXd vdot_, lambda_;
+};
+
+}  // namespace talus::core

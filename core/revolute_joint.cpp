@@ -1,0 +1,37 @@
+#include "core/revolute_joint.h"
+
+namespace talus::core {
+
+RevoluteJoint::RevoluteJoint(int i, const Body& bi, int j, const Body& bj, const Vec3& P, const Vec3& axis)
+    : i_(i), j_(j), sPi_(local_point(bi, P)), sPj_(local_point(bj, P)), si_(local_vector(bi, axis)) {
+  Vec3 u, w;
+  perpendicular_pair(axis, u, w);
+  uj_ = local_vector(bj, u);
+  wj_ = local_vector(bj, w);
+}
+
+void RevoluteJoint::phi(const State& s, Eigen::Ref<Eigen::VectorXd> out) const {
+  const BodyState &bi = s[i_], &bj = s[j_];
+  out.head<3>() = bj.point(sPj_) - bi.point(sPi_);
+  const Vec3 si = bi.A * si_;
+  out(3) = si.dot(bj.A * uj_);
+  out(4) = si.dot(bj.A * wj_);
+}
+
+void RevoluteJoint::jacobian(const State& s, Eigen::Ref<Eigen::MatrixXd> out) const {
+  const BodyState &bi = s[i_], &bj = s[j_];
+  point_jacobian(i_, bi.A * sPi_, j_, bj.A * sPj_, out.topRows<3>());
+  const MovingVector si(bi, si_), uj(bj, uj_), wj(bj, wj_);
+  dot_jacobian(i_, si, j_, uj, out, 3);
+  dot_jacobian(i_, si, j_, wj, out, 4);
+}
+
+void RevoluteJoint::gamma(const State& s, Eigen::Ref<Eigen::VectorXd> out) const {
+  const BodyState &bi = s[i_], &bj = s[j_];
+  out.head<3>() = point_gamma(bi, MovingVector(bi, sPi_), bj, MovingVector(bj, sPj_));
+  const MovingVector si(bi, si_), uj(bj, uj_), wj(bj, wj_);
+  out(3) = dot_gamma(bi, si, bj, uj);
+  out(4) = dot_gamma(bi, si, bj, wj);
+}
+
+}  // namespace talus::core

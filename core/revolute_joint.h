@@ -1,0 +1,24 @@
+// Revolute joint: a spherical joint at P plus the axis s of body i kept parallel to the axis of
+// body j (5 equations): s_i·u_j = 0, s_i·w_j = 0 with u_j, w_j ⊥ s_j fixed in body j.
+#pragma once
+#include "core/constraint.h"
+
+namespace talus::core {
+
+class RevoluteJoint final : public Constraint {
+ public:
+  RevoluteJoint(int i, const Body& bi, int j, const Body& bj, const Vec3& P, const Vec3& axis);
+  std::string_view type() const override { return "revolute"; }
+  int rows() const override { return 5; }
+  void phi(const State& s, Eigen::Ref<Eigen::VectorXd> out) const override;
+  void jacobian(const State& s, Eigen::Ref<Eigen::MatrixXd> out) const override;
+  void gamma(const State& s, Eigen::Ref<Eigen::VectorXd> out) const override;
+
+ private:
+  int i_, j_;
+  Vec3 sPi_, sPj_;  // P in body coordinates
+  Vec3 si_;         // axis in body i
+  Vec3 uj_, wj_;    // perpendiculars of the axis in body j
+};
+
+}  // namespace talus::core

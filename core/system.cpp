@@ -1,0 +1,120 @@
+#include "core/system.h"
+
+#include <cmath>
+
+namespace talus::core {
+
+int System::add_body(Body b) {
+  bodies_.push_back(std::move(b));
+  return nb() - 1;
+}
+
+void System::add_constraint(std::unique_ptr<Constraint> c) {
+  rows_.push_back(nc_);
+  nc_ += c->rows();
+  constraints_.push_back(std::move(c));
+}
+
+void System::add_force(std::unique_ptr<ForceElement> f) { forces_.push_back(std::move(f)); }
+
+void System::initial_coordinates(Eigen::VectorXd& q, Eigen::VectorXd& v) const {
+  q.resize(nq());
+  v.resize(nv());
+  for (int k = 0; k < nb(); ++k) {
+    const Body& b = bodies_[static_cast<size_t>(k)];
+    q.segment<3>(7 * k) = b.r0;
+    q.segment<4>(7 * k + 3) = b.p0 / b.p0.norm();
+    v.segment<3>(6 * k) = b.v0;
+    v.segment<3>(6 * k + 3) = b.w0;
+  }
+}
+
+void System::assemble(const State& s, Eigen::VectorXd& phi, Eigen::MatrixXd& D, Eigen::VectorXd& gamma) const {
+  phi.resize(nc_);
+  gamma.resize(nc_);
+  D.setZero(nc_, nv());
+  for (size_t c = 0; c < constraints_.size(); ++c) {
+    const int r = rows_[c], m = constraints_[c]->rows();
+    constraints_[c]->phi(s, phi.segment(r, m));
+    constraints_[c]->jacobian(s, D.middleRows(r, m));
+    constraints_[c]->gamma(s, gamma.segment(r, m));
+  }
+}
+
+void System::applied_forces(const State& s, Eigen::VectorXd& g) const {
+  g.setZero(nv());
+  for (const auto& f : forces_) f->add_forces(s, g);
+  for (int k = 0; k < nb(); ++k) {
+    // gyroscopic term -ω̃ J ω with J = A J' Aᵀ
+    const BodyState& b = s[k];
+    const Vec3 Jw = b.A * bodies_[static_cast<size_t>(k)].inertia.cwiseProduct(b.A.transpose() * b.w);
+    g.segment<3>(6 * k + 3) -= b.w.cross(Jw);
+  }
+}
+
+SolveStatus System::accelerations(const State& s, Eigen::VectorXd& vdot, Eigen::VectorXd& lambda) {
+  assemble(s, phi_, D_, gamma_);
+  applied_forces(s, g_);
+  // M⁻¹ applied block by block: (1/m) I and J⁻¹ = A J'⁻¹ Aᵀ
+  auto apply_minv = [&](const Eigen::Ref<const Eigen::MatrixXd>& x, Eigen::Ref<Eigen::MatrixXd> y) {
+    for (int k = 0; k < nb(); ++k) {
+      const Body& b = bodies_[static_cast<size_t>(k)];
+      const Mat3& A = s[k].A;
+      y.middleRows<3>(6 * k) = x.middleRows<3>(6 * k) / b.mass;
+      y.middleRows<3>(6 * k + 3) = A * (b.inertia.cwiseInverse().asDiagonal() * (A.transpose() * x.middleRows<3>(6 * k + 3)));
+    }
+  };
+  Eigen::VectorXd v(nv());
+  for (int k = 0; k < nb(); ++k) {
+    v.segment<3>(6 * k) = s[k].rd;
+    v.segment<3>(6 * k + 3) = s[k].w;
+  }
+  // right-hand side of the acceleration equations with Baumgarte stabilization
+  rhs_ = gamma_ - 2.0 * alpha_ * (D_ * v) - beta_ * beta_ * phi_;
+  minv_g_.resize(nv());
+  apply_minv(g_, minv_g_);
+  minv_Dt_.resize(nv(), nc_);
+  apply_minv(D_.transpose(), minv_Dt_);
+  S_.noalias() = D_ * minv_Dt_;
+  llt_.compute(S_);
+  last_rcond_ = llt_.info() == Eigen::Success ? llt_.rcond() : 0.0;
+  if (!(last_rcond_ > rcond_min_)) return SolveStatus::kSingular;
+  // S λ = D M⁻¹ g - rhs, then v̇ = M⁻¹ (g - Dᵀ λ)
+  lambda = llt_.solve(D_ * minv_g_ - rhs_);
+  vdot = minv_g_ - minv_Dt_ * lambda;
+  return SolveStatus::kOk;
+}
+
+void System::coordinate_rates(const double* q, const double* v, double* qdot) const {
+  for (int k = 0; k < nb(); ++k) {
+    for (int a = 0; a < 3; ++a) qdot[7 * k + a] = v[6 * k + a];
+    const Vec4 p(q[7 * k + 3], q[7 * k + 4], q[7 * k + 5], q[7 * k + 6]);
+    const Vec3 w(v[6 * k + 3], v[6 * k + 4], v[6 * k + 5]);
+    const Vec4 pd = euler_rate(p, w) - k_euler_ * (p.squaredNorm() - 1.0) * p;
+    for (int a = 0; a < 4; ++a) qdot[7 * k + 3 + a] = pd(a);
+  }
+}
+
+double System::kinetic_energy(const State& s) const {
+  double t = 0.0;
+  for (int k = 0; k < nb(); ++k) {
+    const Body& b = bodies_[static_cast<size_t>(k)];
+    const Vec3 wl = s[k].A.transpose() * s[k].w;
+    t += 0.5 * b.mass * s[k].rd.squaredNorm() + 0.5 * wl.dot(b.inertia.cwiseProduct(wl));
+  }
+  return t;
+}
+
+double System::potential_energy(const State& s) const {
+  double u = 0.0;
+  for (const auto& f : forces_) u += f->potential_energy(s);
+  return u;
+}
+
+double System::dissipated_power(const State& s) const {
+  double p = 0.0;
+  for (const auto& f : forces_) p += f->dissipated_power(s);
+  return p;
+}
+
+}  // namespace talus::core

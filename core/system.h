@@ -1,0 +1,74 @@
+// A constrained multibody system in Cartesian coordinates with Euler parameters (SPEC §1, §3).
+// The System hands each constraint its rows, assembles M, D, γ and g, and solves Eq. (1):
+//   [M Dᵀ; D 0] (v̇, λ) = (g, γ - 2αΦ̇ - β²Φ)
+// M is block diagonal (m_k I, J_k = A_k J'_k A_kᵀ), so the solve goes through the Schur complement
+// S = D M⁻¹ Dᵀ, factorized by Cholesky with a reciprocal-condition estimate: a near-singular
+// constraint set is reported (SolveStatus), never answered with garbage.
+#pragma once
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "core/body.h"
+#include "core/constraint.h"
+#include "core/force_element.h"
+#include "core/state.h"
+
+namespace talus::core {
+
+enum class SolveStatus { kOk, kSingular };
+
+class System {
+ public:
+  int add_body(Body b);  // returns its index
+  void add_constraint(std::unique_ptr<Constraint> c);
+  void add_force(std::unique_ptr<ForceElement> f);
+  void set_baumgarte(double alpha, double beta) { alpha_ = alpha; beta_ = beta; }
+  // Euler-parameter norm stabilization rate (1/s): ṗ += -k (pᵀp - 1) p; 0 disables it
+  void set_euler_stabilization(double k) { k_euler_ = k; }
+  void set_singularity_threshold(double rcond) { rcond_min_ = rcond; }
+
+  int nb() const { return static_cast<int>(bodies_.size()); }
+  int nq() const { return 7 * nb(); }
+  int nv() const { return 6 * nb(); }
+  int nc() const { return nc_; }
+  const std::vector<Body>& bodies() const { return bodies_; }
+  const std::vector<std::unique_ptr<Constraint>>& constraints() const { return constraints_; }
+  const std::vector<std::unique_ptr<ForceElement>>& forces() const { return forces_; }
+  int row_of(size_t constraint) const { return rows_[constraint]; }
+
+  // initial coordinates from the bodies (q: 7 nb, v: 6 nb)
+  void initial_coordinates(Eigen::VectorXd& q, Eigen::VectorXd& v) const;
+
+  // assembled quantities at a state (Φ: nc, D: nc x nv, γ: nc, g: nv)
+  void assemble(const State& s, Eigen::VectorXd& phi, Eigen::MatrixXd& D, Eigen::VectorXd& gamma) const;
+  void applied_forces(const State& s, Eigen::VectorXd& g) const;  // g of Eq. 1 incl. -ω̃Jω
+
+  // Eq. (1): v̇ (nv) and λ (nc); the reciprocal condition of S is stored in last_rcond()
+  SolveStatus accelerations(const State& s, Eigen::VectorXd& vdot, Eigen::VectorXd& lambda);
+  double last_rcond() const { return last_rcond_; }
+
+  // q̇ (7 nb) from v: ṙ and the Euler-parameter rates, with the norm stabilization
+  void coordinate_rates(const double* q, const double* v, double* qdot) const;
+
+  double kinetic_energy(const State& s) const;
+  double potential_energy(const State& s) const;  // Σ force elements' stored energy
+  double dissipated_power(const State& s) const;  // Σ force elements' power (≤ 0)
+
+ private:
+  std::vector<Body> bodies_;
+  std::vector<std::unique_ptr<Constraint>> constraints_;
+  std::vector<std::unique_ptr<ForceElement>> forces_;
+  std::vector<int> rows_;  // first row of each constraint
+  int nc_ = 0;
+  double alpha_ = 5.0, beta_ = 5.0, k_euler_ = 10.0, rcond_min_ = 1e-13;
+  double last_rcond_ = 1.0;
+  // scratch (one System per case; not shared between threads)
+  Eigen::VectorXd phi_, gamma_, g_, rhs_, minv_g_;
+  Eigen::MatrixXd D_, minv_Dt_, S_;
+  Eigen::LLT<Eigen::MatrixXd> llt_;
+};
+
+}  // namespace talus::core

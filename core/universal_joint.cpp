@@ -1,0 +1,30 @@
+#include "core/universal_joint.h"
+
+namespace talus::core {
+
+UniversalJoint::UniversalJoint(int i, const Body& bi, int j, const Body& bj, const Vec3& P, const Vec3& s_i,
+                               const Vec3& s_j)
+    : g_{i, j, local_point(bi, P), local_point(bj, P), local_vector(bi, s_i), local_vector(bj, s_j)},
+      c0_(s_i.dot(s_j)) {}
+
+UniversalJoint::UniversalJoint(const UniversalGeometry& g, double c0) : g_(g), c0_(c0) {}
+
+void UniversalJoint::phi(const State& s, Eigen::Ref<Eigen::VectorXd> out) const {
+  const BodyState &bi = s[g_.i], &bj = s[g_.j];
+  out.head<3>() = bj.point(g_.sPj) - bi.point(g_.sPi);              // Eq. 10, first row
+  out(3) = (bi.A * g_.si).dot(bj.A * g_.sj) - c0_;                   // Eq. 9
+}
+
+void UniversalJoint::jacobian(const State& s, Eigen::Ref<Eigen::MatrixXd> out) const {
+  const BodyState &bi = s[g_.i], &bj = s[g_.j];
+  point_jacobian(g_.i, bi.A * g_.sPi, g_.j, bj.A * g_.sPj, out.topRows<3>());  // Eq. 15
+  dot_jacobian(g_.i, MovingVector(bi, g_.si), g_.j, MovingVector(bj, g_.sj), out, 3);
+}
+
+void UniversalJoint::gamma(const State& s, Eigen::Ref<Eigen::VectorXd> out) const {
+  const BodyState &bi = s[g_.i], &bj = s[g_.j];
+  out.head<3>() = point_gamma(bi, MovingVector(bi, g_.sPi), bj, MovingVector(bj, g_.sPj));  // Eq. 19
+  out(3) = dot_gamma(bi, MovingVector(bi, g_.si), bj, MovingVector(bj, g_.sj));
+}
+
+}  // namespace talus::core

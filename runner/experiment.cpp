@@ -1,0 +1,181 @@
+#include "runner/experiment.h"
+
+#include <regex>
+#include <set>
+
+#include "runner/model.h"
+
+namespace talus::runner {
+
+namespace {
+
+const std::regex kIdPattern("^[A-Za-z0-9][A-Za-z0-9._-]*$");
+
+// horizon, reporting step and solver settings: defaults <- study defaults <- case
+void read_settings(ObjectReader& r, CaseSpec& c, std::vector<std::pair<std::string, json>>& overrides) {
+  if (auto h = r.number("horizon_s", false, 0.0, 1e6, true)) c.horizon_s = *h;
+  if (auto s = r.number("report_step_s", false, 0.0, 1e6, true)) c.report_step_s = *s;
+  if (const json* sv = r.object("solver", false)) {
+    ObjectReader s(r.doc(), *sv, r.path("solver"), r.errors(),
+                   {"rtol", "atol", "max_order", "max_steps", "max_step_s", "initial_step_s", "baumgarte_alpha",
+                    "baumgarte_beta", "euler_stabilization_per_s"});
+    if (auto x = s.number("rtol", false, 1e-15, 1.0)) c.solver.rtol = *x;
+    if (auto x = s.number("atol", false, 1e-15, 1.0)) c.solver.atol = *x;
+    if (auto x = s.integer("max_order", false, 1, 5)) c.solver.max_order = static_cast<int>(*x);
+    if (auto x = s.integer("max_steps", false, 1, 1000000000L)) c.solver.max_steps = *x;
+    if (auto x = s.number("max_step_s", false, 0.0, 1e6)) c.solver.max_step = *x;
+    if (auto x = s.number("initial_step_s", false, 0.0, 1e6)) c.solver.initial_step = *x;
+    if (auto x = s.number("baumgarte_alpha", false, 0.0, 1e6)) c.baumgarte_alpha = *x;
+    if (auto x = s.number("baumgarte_beta", false, 0.0, 1e6)) c.baumgarte_beta = *x;
+    if (auto x = s.number("euler_stabilization_per_s", false, 0.0, 1e6)) c.euler_stabilization = *x;
+  }
+  if (const json* ov = r.object("overrides", false))
+    for (auto it = ov->begin(); it != ov->end(); ++it) overrides.emplace_back(it.key(), it.value());
+}
+
+// applies "joints/<name>/<key>", "forces/<name>/<key>", "bodies/<name>/<key>" or "<key>" to the model
+bool apply_override(json& model, const std::string& key, const json& value, std::string& why) {
+  const auto a = key.find('/');
+  if (a == std::string::npos) {
+    if (!model.contains(key) && key != "observe") { why = "no top-level key \"" + key + "\" in the model"; return false; }
+    model[key] = value;
+    return true;
+  }
+  const std::string group = key.substr(0, a);
+  const auto b = key.find('/', a + 1);
+  if ((group != "joints" && group != "forces" && group != "bodies") || b == std::string::npos) {
+    why = "a key of the form joints/<name>/<key>, forces/<name>/<key> or bodies/<name>/<key>";
+    return false;
+  }
+  const std::string name = key.substr(a + 1, b - a - 1), field = key.substr(b + 1);
+  if (!model.contains(group) || !model[group].is_array()) { why = "a model with " + group; return false; }
+  for (auto& e : model[group])
+    if (e.is_object() && e.value("name", "") == name) {
+      if (value.is_null()) e.erase(field); else e[field] = value;
+      return true;
+    }
+  why = "the name of one of the model's " + group + " (no \"" + name + "\")";
+  return false;
+}
+
+}  // namespace
+
+std::vector<const CaseSpec*> Experiment::all_cases() const {
+  std::vector<const CaseSpec*> out;
+  for (const auto& s : studies)
+    for (const auto& c : s.cases) out.push_back(&c);
+  return out;
+}
+
+Experiment load_experiment(const std::filesystem::path& file) {
+  Experiment ex;
+  ex.file = file;
+  ex.text = io::read_file(file);
+  ex.sha256 = io::sha256_hex(ex.text);
+  ex.doc = io::JsonDoc::parse(ex.text, file.string());
+  Errors errors;
+  ObjectReader top(ex.doc, ex.doc.root(), Pointer(""), errors,
+                   {"name", "description", "model", "defaults", "render", "cost", "studies"});
+  top.errors().throw_if_any();
+  ex.name = top.string("name").value_or("");
+  top.string("description", false);
+  auto model_path = top.string("model");
+  if (const json* r = top.get("render")) ex.render = *r;
+  if (!model_path) errors.throw_if_any();
+  std::filesystem::path mp = *model_path;
+  if (mp.is_relative()) mp = file.parent_path() / mp;
+  ex.model_doc = io::JsonDoc::load(mp);
+
+  CaseSpec defaults;
+  std::vector<std::pair<std::string, json>> default_overrides;
+  if (const json* d = top.object("defaults", false)) {
+    ObjectReader dr(ex.doc, *d, top.path("defaults"), errors, {"horizon_s", "report_step_s", "solver", "overrides"});
+    read_settings(dr, defaults, default_overrides);
+  }
+  if (const json* c = top.object("cost", false)) {
+    ObjectReader cr(ex.doc, *c, top.path("cost"), errors, {"horizons_s", "studies"});
+    if (const json* h = cr.array("horizons_s"))
+      for (size_t i = 0; i < h->size(); ++i) {
+        const json& v = (*h)[i];
+        if (!v.is_number() || !(v.get<double>() > 0.0) || !(v.get<double>() < 1e6))
+          errors.add(ex.doc.where(cr.path("horizons_s") / i) + ": expected a positive number of seconds, got " + describe(&v));
+        else ex.cost_horizons_s.push_back(v.get<double>());
+      }
+    if (const json* s = cr.array("studies"))
+      for (size_t i = 0; i < s->size(); ++i) {
+        if (!(*s)[i].is_string()) errors.add(ex.doc.where(cr.path("studies") / i) + ": expected a study id, got " + describe(&(*s)[i]));
+        else ex.cost_studies.push_back((*s)[i].get<std::string>());
+      }
+  }
+
+  std::set<std::string> study_ids;
+  if (const json* arr = top.array("studies")) {
+    if (arr->empty()) top.error("studies", "at least one study", arr);
+    for (size_t k = 0; k < arr->size(); ++k) {
+      ObjectReader s(ex.doc, (*arr)[k], top.path("studies") / k, errors, {"id", "title", "description", "defaults", "cases"});
+      if (!s.ok()) continue;
+      StudySpec study;
+      auto sid = s.string("id");
+      if (sid && !std::regex_match(*sid, kIdPattern)) { s.error("id", "an identifier of letters, digits, '.', '_' and '-'", s.get("id")); sid.reset(); }
+      if (sid && !study_ids.insert(*sid).second) { s.error("id", "a study id not used before", s.get("id")); sid.reset(); }
+      study.id = sid.value_or("");
+      study.title = s.string("title", false).value_or(study.id);
+      s.string("description", false);
+      CaseSpec sdefaults = defaults;
+      auto s_overrides = default_overrides;
+      if (const json* d = s.object("defaults", false)) {
+        ObjectReader dr(ex.doc, *d, s.path("defaults"), errors, {"horizon_s", "report_step_s", "solver", "overrides"});
+        read_settings(dr, sdefaults, s_overrides);
+      }
+      std::set<std::string> case_ids;
+      if (const json* cases = s.array("cases")) {
+        if (cases->empty()) s.error("cases", "at least one case", cases);
+        for (size_t q = 0; q < cases->size(); ++q) {
+          const Pointer cp = s.path("cases") / q;
+          ObjectReader c(ex.doc, (*cases)[q], cp, errors, {"id", "label", "horizon_s", "report_step_s", "solver", "overrides"});
+          if (!c.ok()) continue;
+          CaseSpec cs = sdefaults;
+          auto overrides = s_overrides;
+          auto cid = c.string("id");
+          if (cid && !std::regex_match(*cid, kIdPattern)) { c.error("id", "an identifier of letters, digits, '.', '_' and '-'", c.get("id")); cid.reset(); }
+          if (cid && !case_ids.insert(*cid).second) { c.error("id", "a case id not used before in this study", c.get("id")); cid.reset(); }
+          cs.study = study.id;
+          cs.id = cid.value_or("");
+          cs.label = c.string("label", false).value_or(cs.id);
+          read_settings(c, cs, overrides);
+          if (cs.report_step_s > cs.horizon_s)
+            errors.add(ex.doc.where(cp) + ": expected report_step_s <= horizon_s, got " + json(cs.report_step_s).dump() + " > " + json(cs.horizon_s).dump());
+          else if (cs.horizon_s / cs.report_step_s > 2e7)
+            errors.add(ex.doc.where(cp) + ": expected at most 2e7 reporting instants, got " + json(cs.horizon_s / cs.report_step_s).dump());
+          cs.model = ex.model_doc.root();
+          bool overrides_ok = true;
+          for (const auto& [key, value] : overrides) {
+            std::string why;
+            if (!apply_override(cs.model, key, value, why)) {
+              errors.add(ex.doc.where(cp) + ": override \"" + key + "\": expected " + why);
+              overrides_ok = false;
+            }
+          }
+          if (overrides_ok) {
+            Errors model_errors;
+            build_model(ex.model_doc, cs.model, model_errors);
+            if (!model_errors.empty()) {
+              try { model_errors.throw_if_any(); } catch (const ConfigError& e) {
+                errors.add(std::string(e.what()) + "\n  (in the model as overridden by " + ex.doc.where(cp) + ", case " + cs.dir() + ")");
+              }
+            }
+          }
+          study.cases.push_back(std::move(cs));
+        }
+      }
+      ex.studies.push_back(std::move(study));
+    }
+  }
+  for (size_t i = 0; i < ex.cost_studies.size(); ++i)
+    if (!study_ids.count(ex.cost_studies[i]))
+      errors.add(ex.doc.where(Pointer("/cost/studies") / i) + ": expected the id of a study, got \"" + ex.cost_studies[i] + "\"");
+  errors.throw_if_any();
+  return ex;
+}
+
+}  // namespace talus::runner

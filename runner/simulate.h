@@ -1,0 +1,34 @@
+// Runs one case: builds its system, integrates it with CVODE to the horizon, and produces the
+// case's outputs (timeseries.csv, timeseries.sto, poses.csv, model.json) in memory.
+#pragma once
+#include <string>
+
+#include "core/cvode_integrator.h"
+#include "runner/experiment.h"
+
+namespace talus::runner {
+
+struct CaseResult {
+  std::string study, id;
+  bool ok = false;
+  std::string error;          // the solver's message when !ok
+  core::SolverCounters counters;
+  double wall_s = 0.0;
+  double horizon_s = 0.0;
+  double max_constraint_norm = 0.0;
+  double energy_drift = 0.0;       // max |energy_balance| / |E(0)|  (E = kinetic + potential)
+  double euler_norm_drift = 0.0;   // max |‖p‖ - 1|
+  long rows = 0;
+  std::string timeseries_csv, timeseries_sto, poses_csv;
+  json model;
+};
+
+// the columns of timeseries.csv, in order (docs/LAYOUT.md)
+const std::vector<std::string>& timeseries_columns();
+
+// outputs = false: integrate to the horizon in one call (cost runs), no rows
+CaseResult run_case(const CaseSpec& spec, const io::JsonDoc& model_doc, bool outputs, double horizon_s);
+
+json counters_json(const core::SolverCounters& c);
+
+}  // namespace talus::runner
