@@ -1,11 +1,44 @@
-// placeholder until the renderer lands (issue 4)
+// `talus render RUN_DIR ...`: renders a finished run folder in place from its saved results.
 #include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+
 #include "io/errors.h"
+#include "io/io.h"
 #include "render/render.h"
+
 namespace talus::render {
-void validate_settings(const nlohmann::json&, const std::string&) {}
-nlohmann::json render_run(const std::filesystem::path&, const nlohmann::json&, const RenderRequest&) {
-  throw Error("the renderer is not built yet");
+
+void register_cli(CLI::App& app, cli::Context& ctx) {
+  struct Options {
+    std::string run_dir;
+    RenderRequest request;
+    bool no_video = false;
+  };
+  auto opt = std::make_shared<Options>();
+  CLI::App* sub = app.add_subcommand("render", "render snapshots, strips and videos of a run folder (in place)");
+  sub->add_option("RUN_DIR", opt->run_dir, "run folder written by `talus run`")->required();
+  sub->add_option("--study", opt->request.studies, "only these studies (repeatable)");
+  sub->add_option("--case", opt->request.cases, "only these cases (repeatable)");
+  sub->add_option("--camera", opt->request.cameras, "sagittal|frontal|transverse|oblique (repeatable; default: the settings')");
+  sub->add_option("--times", opt->request.times, "snapshot times in s (default: the settings')")->expected(1, -1);
+  sub->add_option("--gl", opt->request.gl, "OpenGL back end")->check(CLI::IsMember({"osmesa", "egl"}))->default_val("osmesa");
+  sub->add_flag("--no-video", opt->no_video, "snapshots only");
+  sub->callback([opt, &ctx] {
+    const std::filesystem::path dir = opt->run_dir;
+    const auto manifest_file = dir / "manifest.json";
+    nlohmann::json manifest = io::JsonDoc::load(manifest_file).root();
+    const nlohmann::json settings = manifest.value("render_settings", nlohmann::json());
+    validate_settings(settings, manifest_file.string());
+    RenderRequest req = opt->request;
+    req.video = !opt->no_video;
+    const nlohmann::json info = render_run(dir, settings, req);
+    manifest["render"] = info;
+    io::write_file(manifest_file, manifest.dump(2) + "\n");
+    io::write_file_list(dir);  // the new frames and videos join the file list with their SHA-256
+    spdlog::info("rendered {} frames and {} videos with {} ({})", info["frames"].get<int>(), info["videos"].get<int>(),
+                 info["gl_renderer"].get<std::string>(), info["gl_version"].get<std::string>());
+    ctx.exit_code = kExitOk;
+  });
 }
-void register_cli(CLI::App&, cli::Context&) {}
+
 }  // namespace talus::render

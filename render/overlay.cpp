@@ -1,0 +1,146 @@
+// Dear ImGui overlay with a renderer of our own for ImGui's draw data.
+// Why not the imgui_impl_opengl3 backend that Debian's libimgui.a does ship: it loads GL through
+// its own gl3w-style loader (dlopen libGL.so + glXGetProcAddress), i.e. glvnd's GLX dispatch,
+// which cannot reach an OSMesa context, and it keeps per-frame state we do not need. Our draw
+// data renderer is a GL 3.3 shader and one draw call per ImDrawCmd, through the same GlApi table.
+// Text goes on ImGui's foreground draw list, which has no window state, so every frame is drawn
+// identically whatever came before (no auto-resize frames, no ini file).
+#include "render/overlay.h"
+
+#include <imgui.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace talus::render {
+namespace {
+
+const char* kVertex = R"(#version 330 core
+layout(location = 0) in vec2 a_pos;
+layout(location = 1) in vec2 a_uv;
+layout(location = 2) in vec4 a_colour;
+uniform mat4 u_proj;
+out vec2 v_uv;
+out vec4 v_colour;
+void main() { v_uv = a_uv; v_colour = a_colour; gl_Position = u_proj * vec4(a_pos, 0.0, 1.0); }
+)";
+const char* kFragment = R"(#version 330 core
+in vec2 v_uv;
+in vec4 v_colour;
+uniform sampler2D u_tex;
+out vec4 o_colour;
+void main() { o_colour = v_colour * texture(u_tex, v_uv); }
+)";
+
+}  // namespace
+
+Overlay::Overlay(const GlApi& gl) : gl_(gl) {
+  ImGuiContext* previous = ImGui::GetCurrentContext();
+  ctx_ = ImGui::CreateContext();
+  ImGui::SetCurrentContext(ctx_);
+  ImGuiIO& io = ImGui::GetIO();
+  io.IniFilename = nullptr;
+  io.LogFilename = nullptr;
+  io.BackendFlags |= ImGuiBackendFlags_RendererHasVtxOffset;
+  ImFontConfig cfg;
+  cfg.SizePixels = 26.0f;
+  cfg.OversampleH = cfg.OversampleV = 1;
+  io.Fonts->AddFontDefault(&cfg);
+  unsigned char* pixels = nullptr;
+  int w = 0, h = 0;
+  io.Fonts->GetTexDataAsRGBA32(&pixels, &w, &h);
+  gl_.GenTextures(1, &font_tex_);
+  gl_.BindTexture(GL_TEXTURE_2D, font_tex_);
+  gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+  gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  gl_.PixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  gl_.TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, w, h, 0, GL_RGBA, GL_UNSIGNED_BYTE, pixels);
+  io.Fonts->SetTexID(reinterpret_cast<ImTextureID>(static_cast<intptr_t>(font_tex_)));
+  program_ = link_program(gl_, kVertex, kFragment);
+  u_proj_ = gl_.GetUniformLocation(program_, "u_proj");
+  u_tex_ = gl_.GetUniformLocation(program_, "u_tex");
+  gl_.GenVertexArrays(1, &vao_);
+  gl_.GenBuffers(1, &vbo_);
+  gl_.GenBuffers(1, &ibo_);
+  gl_.BindVertexArray(vao_);
+  gl_.BindBuffer(GL_ARRAY_BUFFER, vbo_);
+  gl_.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, ibo_);
+  gl_.EnableVertexAttribArray(0);
+  gl_.EnableVertexAttribArray(1);
+  gl_.EnableVertexAttribArray(2);
+  gl_.VertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, sizeof(ImDrawVert), reinterpret_cast<void*>(offsetof(ImDrawVert, pos)));
+  gl_.VertexAttribPointer(1, 2, GL_FLOAT, GL_FALSE, sizeof(ImDrawVert), reinterpret_cast<void*>(offsetof(ImDrawVert, uv)));
+  gl_.VertexAttribPointer(2, 4, GL_UNSIGNED_BYTE, GL_TRUE, sizeof(ImDrawVert), reinterpret_cast<void*>(offsetof(ImDrawVert, col)));
+  gl_.BindVertexArray(0);
+  ImGui::SetCurrentContext(previous);
+}
+
+Overlay::~Overlay() {
+  gl_.DeleteTextures(1, &font_tex_);
+  gl_.DeleteBuffers(1, &vbo_);
+  gl_.DeleteBuffers(1, &ibo_);
+  gl_.DeleteVertexArrays(1, &vao_);
+  gl_.DeleteProgram(program_);
+  ImGui::DestroyContext(ctx_);
+}
+
+void Overlay::draw(const std::vector<std::string>& lines, int width, int height) {
+  ImGuiContext* previous = ImGui::GetCurrentContext();
+  ImGui::SetCurrentContext(ctx_);
+  ImGuiIO& io = ImGui::GetIO();
+  io.DisplaySize = ImVec2(static_cast<float>(width), static_cast<float>(height));
+  io.DeltaTime = 1.0f / 30.0f;
+  ImGui::NewFrame();
+  ImDrawList* dl = ImGui::GetForegroundDrawList();
+  ImFont* font = ImGui::GetFont();
+  const float size = std::max(12.0f, std::round(static_cast<float>(height) * 22.0f / 720.0f));
+  const float pad = size * 0.5f;
+  float text_w = 0;
+  for (const auto& l : lines) text_w = std::max(text_w, font->CalcTextSizeA(size, 1e9f, 0.0f, l.c_str()).x);
+  const float box_h = static_cast<float>(lines.size()) * size * 1.15f;
+  dl->AddRectFilled(ImVec2(pad, pad), ImVec2(pad * 3 + text_w, pad * 3 + box_h), IM_COL32(255, 255, 255, 210), size * 0.3f);
+  dl->AddRect(ImVec2(pad, pad), ImVec2(pad * 3 + text_w, pad * 3 + box_h), IM_COL32(60, 60, 60, 255), size * 0.3f);
+  float y = pad * 2;
+  for (const auto& l : lines) {
+    dl->AddText(font, size, ImVec2(pad * 2, y), IM_COL32(20, 20, 20, 255), l.c_str());
+    y += size * 1.15f;
+  }
+  ImGui::Render();
+  const ImDrawData* dd = ImGui::GetDrawData();
+
+  gl_.Enable(GL_BLEND);
+  gl_.BlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+  gl_.Disable(GL_DEPTH_TEST);
+  gl_.Disable(GL_CULL_FACE);
+  gl_.Enable(GL_SCISSOR_TEST);
+  gl_.UseProgram(program_);
+  const float L = dd->DisplayPos.x, R = dd->DisplayPos.x + dd->DisplaySize.x;
+  const float T = dd->DisplayPos.y, B = dd->DisplayPos.y + dd->DisplaySize.y;
+  const float proj[16] = {2.0f / (R - L), 0, 0, 0, 0, 2.0f / (T - B), 0, 0, 0, 0, -1, 0, (R + L) / (L - R), (T + B) / (B - T), 0, 1};
+  gl_.UniformMatrix4fv(u_proj_, 1, GL_FALSE, proj);
+  gl_.Uniform1i(u_tex_, 0);
+  gl_.ActiveTexture(GL_TEXTURE0);
+  gl_.BindVertexArray(vao_);
+  for (int n = 0; n < dd->CmdListsCount; ++n) {
+    const ImDrawList* cl = dd->CmdLists[n];
+    gl_.BindBuffer(GL_ARRAY_BUFFER, vbo_);
+    gl_.BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(cl->VtxBuffer.Size) * static_cast<GLsizeiptr>(sizeof(ImDrawVert)), cl->VtxBuffer.Data, GL_STREAM_DRAW);
+    gl_.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, ibo_);
+    gl_.BufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(cl->IdxBuffer.Size) * static_cast<GLsizeiptr>(sizeof(ImDrawIdx)), cl->IdxBuffer.Data, GL_STREAM_DRAW);
+    for (const ImDrawCmd& cmd : cl->CmdBuffer) {
+      if (cmd.UserCallback) continue;
+      const ImVec4 c = cmd.ClipRect;
+      if (c.z <= c.x || c.w <= c.y) continue;
+      gl_.Scissor(static_cast<int>(c.x - L), static_cast<int>(static_cast<float>(height) - (c.w - T)), static_cast<int>(c.z - c.x), static_cast<int>(c.w - c.y));
+      gl_.BindTexture(GL_TEXTURE_2D, static_cast<unsigned>(reinterpret_cast<intptr_t>(cmd.GetTexID())));
+      gl_.DrawElementsBaseVertex(GL_TRIANGLES, static_cast<GLsizei>(cmd.ElemCount), sizeof(ImDrawIdx) == 2 ? GL_UNSIGNED_SHORT : GL_UNSIGNED_INT,
+                                 reinterpret_cast<void*>(cmd.IdxOffset * sizeof(ImDrawIdx)), static_cast<GLint>(cmd.VtxOffset));
+    }
+  }
+  gl_.Disable(GL_SCISSOR_TEST);
+  gl_.BindVertexArray(0);
+  gl_.Enable(GL_DEPTH_TEST);
+  ImGui::SetCurrentContext(previous);
+}
+
+}  // namespace talus::render

@@ -1,0 +1,97 @@
+// render_run: every ok case of a run folder -> frames/*.png, frames/*-strip.png, video.webm|mp4.
+#include <cmath>
+#include <cstdio>
+
+#include <spdlog/spdlog.h>
+
+#include "io/errors.h"
+#include "io/io.h"
+#include "render/case_scene.h"
+#include "render/png_io.h"
+#include "render/render.h"
+#include "render/settings.h"
+#include "render/video.h"
+
+namespace talus::render {
+namespace {
+
+bool selected(const std::vector<std::string>& filter, const std::string& v) {
+  return filter.empty() || std::find(filter.begin(), filter.end(), v) != filter.end();
+}
+
+std::string time_name(double t) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "t%.3f", t);
+  return buf;
+}
+
+}  // namespace
+
+nlohmann::json render_run(const std::filesystem::path& run_dir, const nlohmann::json& settings_json, const RenderRequest& request) {
+  const auto manifest_file = run_dir / "manifest.json";
+  const RenderSettings s = parse_settings(settings_json, manifest_file.string());
+  const nlohmann::json manifest = io::JsonDoc::load(manifest_file).root();
+  if (!manifest.contains("cases") || !manifest["cases"].is_array())
+    throw ConfigError(manifest_file.string() + ": /cases: expected an array of cases");
+  for (const auto& cam : request.cameras) named_camera(cam);  // unknown names fail before any work
+
+  auto ctx = make_gl_context(request.gl);
+  Renderer renderer(*ctx);
+  const MeshSet meshes = MeshSet::load(s.placement.empty() ? default_placement() : s.placement, renderer);
+  const std::vector<std::string>& cameras = request.cameras.empty() ? s.cameras : request.cameras;
+  const std::vector<double>& times = request.times.empty() ? s.snapshot_times_s : request.times;
+  int frames = 0, videos = 0;
+  for (size_t i = 0; i < manifest["cases"].size(); ++i) {
+    const auto& c = manifest["cases"][i];
+    const std::string w = manifest_file.string() + ": /cases/" + std::to_string(i);
+    if (!c.is_object() || !c.contains("study") || !c.contains("case") || !c.contains("dir") || !c["dir"].is_string())
+      throw ConfigError(w + ": expected an object with study, case, dir");
+    const std::string study = c["study"].get<std::string>(), name = c["case"].get<std::string>();
+    if (c.value("status", "ok") != "ok") continue;
+    if (!selected(request.studies, study) || !selected(request.cases, name)) continue;
+    const std::filesystem::path dir = run_dir / c["dir"].get<std::string>();
+    const CaseScene scene(meshes, dir, study + " / " + name);
+    const auto frames_dir = dir / "frames";
+    std::error_code ec;
+    std::filesystem::create_directories(frames_dir, ec);
+    if (ec) throw CantCreateError(frames_dir.string() + ": cannot create: " + ec.message());
+    std::vector<double> in_range;
+    for (double t : times) {
+      if (t > scene.poses().t_end() + 1e-9) {
+        spdlog::warn("{}: snapshot at t = {} s is past the end of the poses ({} s); skipped", dir.string(), t, scene.poses().t_end());
+        continue;
+      }
+      in_range.push_back(t);
+    }
+    renderer.set_target(s.width, s.height, s.msaa);
+    for (const auto& cam_name : cameras) {
+      const Camera cam = named_camera(cam_name);
+      for (double t : in_range) {
+        write_png(frames_dir / (cam_name + "-" + time_name(t) + ".png"), renderer.draw(scene.frame(t, cam, s.overlay, s.trail)));
+        ++frames;
+      }
+      if (s.strip && !in_range.empty()) {
+        write_png(frames_dir / (cam_name + "-strip.png"), renderer.draw(scene.strip(in_range, cam, s.overlay, s.trail)));
+        ++frames;
+      }
+    }
+    if (s.video.enabled && request.video) {
+      const VideoSettings& v = s.video;
+      const double span = scene.poses().t_end() - scene.poses().t_begin();
+      const int n = std::max(1, static_cast<int>(std::lround(span * v.slowdown * v.fps)));
+      renderer.set_target(v.width, v.height, s.msaa);
+      VideoWriter writer(dir / ("video." + v.format), v.format, v.width, v.height, v.fps);
+      const Camera cam = named_camera(v.camera);
+      for (int k = 0; k < n; ++k) {
+        const double t = scene.poses().t_begin() + k / (v.fps * v.slowdown);  // poses interpolated at frame times
+        writer.add(renderer.draw(scene.frame(t, cam, s.overlay, s.trail)));
+      }
+      writer.finish();
+      ++videos;
+    }
+  }
+  return {{"gl", ctx->kind()}, {"gl_vendor", renderer.vendor()}, {"gl_renderer", renderer.renderer()},
+          {"gl_version", renderer.version()}, {"frames", frames}, {"videos", videos}};
+}
+
+}  // namespace talus::render
