@@ -1,5 +1,6 @@
 // Numeric CSV tables: one header line of column names, then rows of numbers (std::from_chars).
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -164,6 +165,9 @@ Table read_csv(const std::filesystem::path& path) {
     ~Closer() { ::close(fd); }
   } closer{fd};
   CsvParser parser(path.string());
+  struct stat st {};
+  const size_t file_size = (::fstat(fd, &st) == 0 && S_ISREG(st.st_mode)) ? static_cast<size_t>(st.st_size) : 0;
+  size_t lines = 0;
   constexpr size_t kBlock = 1 << 20;
   std::unique_ptr<char[]> buf(new char[kBlock]);
   std::string carry;  // an incomplete line from the previous block
@@ -182,13 +186,18 @@ Table read_csv(const std::filesystem::path& path) {
         carry.append(block.substr(start));
         break;
       }
+      size_t length;
       if (!carry.empty()) {
         carry.append(block.substr(start, nl - start));
         parser.line(carry);
+        length = carry.size();
         carry.clear();
       } else {
         parser.line(block.substr(start, nl - start));
+        length = nl - start;
       }
+      // after the first row, guess the row count from its length (one allocation, not ~20)
+      if (++lines == 2 && file_size > 0) parser.reserve_rows(file_size / (length + 1) + 16);
       start = nl + 1;
     }
   }
