@@ -1,8 +1,25 @@
-// placeholder until the report lands (issue 5)
+// `talus report RUN_DIR`: rebuilds index.html and figures/ of a finished run from its saved results.
 #include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <memory>
+#include <string>
+
 #include "io/errors.h"
 #include "reports/report.h"
+
 namespace talus::reports {
-void write_report(const std::filesystem::path&) { throw Error("the report is not built yet"); }
-void register_cli(CLI::App&, cli::Context&) {}
+
+void register_cli(CLI::App& app, cli::Context& ctx) {
+  auto dir = std::make_shared<std::string>();
+  CLI::App* sub = app.add_subcommand(
+      "report", "rebuild RUN_DIR/index.html and RUN_DIR/figures/ from the saved results (no simulation)");
+  sub->add_option("RUN_DIR", *dir, "run folder written by `talus run`")->required();
+  sub->callback([dir, &ctx] {
+    write_report(*dir);
+    std::printf("report: %s/index.html\n", dir->c_str());
+    ctx.exit_code = kExitOk;
+  });
+}
+
 }  // namespace talus::reports

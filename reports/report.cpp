@@ -1,0 +1,584 @@
+// The HTML report of a run folder: index.html from the mustache templates of reports/templates/
+// (embedded at build time), figures/*.svg with their data as figures/*.csv. Everything is built in
+// memory first and then written file by file with io::write_file (atomic), so a failed rebuild
+// leaves the previous report as it was.
+#include "reports/report.h"
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include <kainjow/mustache.hpp>
+
+#include "io/errors.h"
+#include "io/io.h"
+#include "reports/figures.h"
+#include "reports/run_data.h"
+#include "reports/templates.gen.h"
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+namespace mu = kainjow::mustache;
+
+namespace talus::reports {
+namespace {
+
+// the paper's statements (SPEC §6), used where findings.json gives none
+const char* kStatements[9] = {
+    "Sagittal trajectories of the two models hardly differ; transverse and frontal ones do.",
+    "Mediolateral amplitude is larger with the modified joint.",
+    "The foot drifts laterally (-y) with the classical joint and medially (+y) with the modified.",
+    "Mediolateral velocity and acceleration are larger with the modified joint and of opposite sign.",
+    "Without ROM, plantarflexion exceeds 35\u00b0 in both models.",
+    "Without dissipation, mechanical energy dips at each limit contact and recovers; with dissipation it falls "
+    "to a plateau.",
+    "With dissipation the plantarflexion limit is reached at about 0.73 s (classical) and 0.43 s (modified).",
+    "The modified joint costs slightly more function evaluations without ROM, clearly more with ROM.",
+    "As l grows, the foot COM moves progressively medially and its amplitude grows.",
+};
+
+std::string html_escape(const std::string& s) { return mu::html_escape<std::string>(s); }
+
+// "1.23 × 10^−11" with a superscript, for very small or large magnitudes; plain otherwise
+std::string num_html(double v, int sig = 3) {
+  if (!std::isfinite(v)) return std::isnan(v) ? "NaN" : (v > 0 ? "\u221e" : "\u2212\u221e");
+  double a = std::fabs(v);
+  if (v == std::floor(v) && a < 1e9) return svg::general(v, 10);
+  if (a != 0 && (a < 1e-3 || a >= 1e6)) {
+    int e = static_cast<int>(std::floor(std::log10(a)));
+    double m = v / std::pow(10.0, e);
+    if (std::fabs(m) >= 9.995) m /= 10, ++e;  // rounding carried into the next decade
+    std::string ms = svg::fixed(m, sig - 1);
+    if (ms[0] == '-') ms = "\u2212" + ms.substr(1);
+    std::string es = e < 0 ? "\u2212" + std::to_string(-e) : std::to_string(e);
+    return ms + "&#160;&#215;&#160;10<sup>" + es + "</sup>";
+  }
+  std::string s = svg::general(v, sig + 1);
+  if (s[0] == '-') s = "\u2212" + s.substr(1);
+  return s;
+}
+
+std::string value_html(const json& v) {
+  if (v.is_number()) return num_html(v.get<double>());
+  if (v.is_boolean()) return v.get<bool>() ? "true" : "false";
+  if (v.is_string()) return html_escape(v.get<std::string>());
+  if (v.is_array()) {
+    std::string s = "[";
+    for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + value_html(v[i]);
+    return s + "]";
+  }
+  if (v.is_null()) return "\u2013";
+  return html_escape(v.dump());
+}
+
+// plain-text value for tables (escaped by the template)
+std::string value_text(const json& v) {
+  if (v.is_number()) return svg::general(v.get<double>(), 6);
+  if (v.is_string()) return v.get<std::string>();
+  if (v.is_boolean()) return v.get<bool>() ? "true" : "false";
+  if (v.is_array()) {
+    bool all_num = std::all_of(v.begin(), v.end(), [](const json& x) { return x.is_number(); });
+    std::string s = all_num ? "(" : "[";
+    for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + value_text(v[i]);
+    return s + (all_num ? ")" : "]");
+  }
+  if (v.is_null()) return "\u2013";
+  return v.dump();
+}
+
+std::string counter(const json& entry, const char* key) {
+  if (entry.is_object() && entry.contains("counters") && entry["counters"].is_object() &&
+      entry["counters"].contains(key) && entry["counters"][key].is_number())
+    return svg::general(entry["counters"][key].get<double>(), 12);
+  return "\u2013";
+}
+
+std::string number_field(const json& entry, const char* key, bool html) {
+  if (entry.is_object() && entry.contains(key) && entry[key].is_number()) {
+    double v = entry[key].get<double>();
+    return html ? num_html(v) : svg::general(v, 3);
+  }
+  return "\u2013";
+}
+
+const json& get(const json& j, const char* key) {
+  static const json null;
+  return j.is_object() && j.contains(key) ? j[key] : null;
+}
+std::string str(const json& j, const char* key, const std::string& def = "") {
+  const json& v = get(j, key);
+  return v.is_string() ? v.get<std::string>() : def;
+}
+
+mu::data strings(const std::vector<std::string>& v) {
+  mu::list l;
+  for (const std::string& s : v) l.push_back(mu::data(s));
+  return mu::data(l);
+}
+
+// ---------------------------------------------------------------------------------------------
+struct Built {
+  std::vector<std::pair<std::string, std::string>> files;  // relative path -> contents
+};
+
+mu::data findings_data(const RunData& run, mu::data& root) {
+  mu::list rows;
+  const json* list = nullptr;
+  if (run.findings.is_object() && run.findings.contains("findings") && run.findings["findings"].is_array())
+    list = &run.findings["findings"];
+  else if (run.findings.is_array())
+    list = &run.findings;
+  int confirmed = 0, total = 0;
+  if (list) {
+    for (const json& f : *list) {
+      mu::data row;
+      int id = get(f, "id").is_number_integer() ? get(f, "id").get<int>() : total + 1;
+      row.set("id", std::to_string(id));
+      std::string st = str(f, "statement");
+      if (st.empty() && id >= 1 && id <= 9) st = kStatements[id - 1];
+      row.set("statement", st);
+      std::string verdict = str(f, "verdict", "not evaluated");
+      row.set("verdict", verdict);
+      row.set("verdict_class", verdict == "confirmed" ? "confirmed" : verdict == "not confirmed" ? "not-confirmed" : "other");
+      if (verdict == "confirmed") ++confirmed;
+      ++total;
+      mu::list nums;
+      const json& n = get(f, "numbers");
+      if (n.is_object())
+        for (auto it = n.begin(); it != n.end(); ++it) {
+          mu::data d;
+          d.set("name", it.key());
+          d.set("value", value_html(it.value()));
+          nums.push_back(d);
+        }
+      row.set("numbers", nums);
+      row.set("detail", str(f, "detail"));
+      rows.push_back(row);
+    }
+  }
+  std::string summary;
+  if (!list) {
+    summary = "Findings not evaluated (no findings.json).";
+    root.set("findings_missing", "findings.json is missing or has no \"findings\" list; the nine findings were not evaluated.");
+  } else {
+    summary = std::to_string(confirmed) + " of " + std::to_string(total) + " findings of the paper confirmed";
+    if (total - confirmed > 0) summary += ", " + std::to_string(total - confirmed) + " not confirmed";
+    summary += ".";
+    if (total != 9)
+      root.set("findings_missing", "findings.json lists " + std::to_string(total) + " findings, SPEC \u00a76 has nine.");
+  }
+  root.set("findings_summary", summary);
+  root.set("has_findings", list != nullptr && total > 0);
+  return mu::data(rows);
+}
+
+mu::data cases_data(const RunData& run, int& n_ok, int& n_failed) {
+  mu::list rows;
+  for (const CaseData& c : run.cases) {
+    mu::data r;
+    r.set("id", c.id());
+    r.set("status", c.status);
+    bool failed = c.status != "ok";
+    r.set("status_class", c.status == "ok" ? "ok" : failed ? "failed" : "other");
+    r.set("failed", failed);
+    (failed ? n_failed : n_ok)++;
+    std::string err = c.error;
+    if (!failed && !c.ts) err = c.ts_error;
+    if (!err.empty()) r.set("error", err);
+    for (const char* k : {"nfe", "nfe_ls", "nsteps", "nje", "netf", "nni", "nncf"}) r.set(k, counter(c.entry, k));
+    r.set("wall_s", number_field(c.entry, "wall_s", false));
+    r.set("max_phi", number_field(c.entry, "max_constraint_norm", true));
+    r.set("energy_drift", number_field(c.entry, "energy_drift", true));
+    r.set("euler_drift", number_field(c.entry, "euler_norm_drift", true));
+    rows.push_back(r);
+  }
+  return mu::data(rows);
+}
+
+mu::data cost_rows(const RunData& run) {
+  mu::list rows;
+  for (const CostRow& c : run.cost) {
+    mu::data r;
+    r.set("id", c.study + "/" + c.name);
+    r.set("horizon", svg::general(c.horizon_s));
+    auto val = [&](const char* k) {
+      auto it = c.values.find(k);
+      return it == c.values.end() ? std::string("\u2013") : svg::general(it->second, 12);
+    };
+    for (const char* k : {"nfe", "nfe_ls", "nsteps", "nje", "netf"}) r.set(k, val(k));
+    auto nfe = c.values.find("nfe"), ls = c.values.find("nfe_ls");
+    r.set("rhs", nfe == c.values.end() ? std::string("\u2013")
+                                       : svg::general(nfe->second + (ls == c.values.end() ? 0 : ls->second), 12));
+    auto w = c.values.find("wall_s");
+    r.set("wall_s", w == c.values.end() ? std::string("\u2013") : svg::general(w->second, 3));
+    r.set("status", c.status);
+    rows.push_back(r);
+  }
+  return mu::data(rows);
+}
+
+struct SectionDef {
+  const char* key;
+  const char* id;
+  const char* title;
+  const char* intro;
+};
+const SectionDef kSections[] = {
+    {"free-motion", "free-motion", "Free motion (paper Sect. 6.1)",
+     "Both models released from rest under gravity only, range of motion not restricted, 5 s. Figure numbers follow "
+     "the paper; the snapshots of its Fig. 11 are under Pictures."},
+    {"range-of-motion", "range-of-motion", "Range of motion restricted (paper Sect. 6.2)",
+     "The circumduction cone of SPEC \u00a74 limits the ankle, without and with joint damping. The paper's Figs. 15 "
+     "and 16 (snapshots) are under Pictures."},
+    {"cost", "cost", "Computational cost (paper Fig. 18)",
+     "CVODE's counters from separate cost runs (cost.csv); wall times depend on the machine and are not compared."},
+    {"link-length", "link-length", "Length of the massless link (paper Sect. 6.3)",
+     "The talus height l \u2208 {0, 0.0360, 0.0417, 0.0474} m; l = 0 is the classical joint. Range of motion not "
+     "restricted."},
+    {"beyond", "beyond", "Beyond the paper",
+     "What the paper could not show: how well the constraints hold, whether the energy balance closes, where the "
+     "foot stands against the cone's limit, and whether the cost ranking holds over the full 5 s."},
+};
+
+std::string frame_alt_case(const CaseData& c) { return c.id(); }
+
+std::string video_camera(const RunData& run, const CaseData& c) {
+  for (const json* j : {&get(get(run.manifest, "render_settings"), "video"), &get(run.manifest, "render_settings"),
+                        &get(run.manifest, "render")}) {
+    std::string cam = str(*j, "camera");
+    if (cam.empty()) cam = str(*j, "video_camera");
+    if (!cam.empty()) return cam;
+  }
+  if (c.strips.size() == 1) return c.strips[0].camera;
+  return "not recorded in the manifest";
+}
+
+mu::data pictures_data(const RunData& run, bool& any) {
+  mu::list out;
+  any = false;
+  for (const CaseData& c : run.cases) {
+    mu::data d;
+    d.set("id", c.id());
+    std::string anchor = "pictures-" + c.study + "-" + c.name;
+    for (char& ch : anchor)
+      if (!std::isalnum(static_cast<unsigned char>(ch)) && ch != '-') ch = '-';
+    d.set("anchor", anchor);
+    if (c.study == "free-motion") d.set("paper_ref", "Fig. 11");
+    if (c.study == "range-of-motion") d.set("paper_ref", c.name.find("damped") != std::string::npos ? "Fig. 16" : "Fig. 15");
+    mu::list strips, videos, groups;
+    for (const Frame& f : c.strips) {
+      mu::data s;
+      s.set("src", f.file);
+      s.set("camera", f.camera);
+      s.set("case_id", c.id());
+      strips.push_back(s);
+    }
+    for (const std::string& v : c.videos) {
+      mu::data s;
+      s.set("src", v);
+      s.set("name", c.study + "-" + c.name + "-" + fs::path(v).filename().string());
+      s.set("type", fs::path(v).extension() == ".mp4" ? "video/mp4" : "video/webm");
+      s.set("camera", video_camera(run, c));
+      videos.push_back(s);
+    }
+    for (std::size_t i = 0; i < c.frames.size();) {
+      std::size_t j = i;
+      mu::list frames;
+      while (j < c.frames.size() && c.frames[j].camera == c.frames[i].camera) {
+        mu::data f;
+        f.set("src", c.frames[j].file);
+        f.set("label", c.frames[j].label);
+        f.set("camera", c.frames[j].camera);
+        f.set("case_id", frame_alt_case(c));
+        frames.push_back(f);
+        ++j;
+      }
+      mu::data g;
+      g.set("camera", c.frames[i].camera);
+      g.set("count", std::to_string(j - i));
+      g.set("frames", frames);
+      groups.push_back(g);
+      i = j;
+    }
+    bool has = !strips.empty() || !videos.empty() || !groups.empty();
+    any = any || has;
+    d.set("strips", strips);
+    d.set("videos", videos);
+    d.set("frame_groups", groups);
+    d.set("nothing", !has);
+    out.push_back(d);
+  }
+  return mu::data(out);
+}
+
+std::string vec_text(const json& v) { return v.is_null() ? "\u2013" : value_text(v); }
+
+void model_data(const RunData& run, mu::data& root) {
+  const CaseData* first = nullptr;
+  for (const CaseData& c : run.cases)
+    if (c.model.is_object()) {
+      first = &c;
+      break;
+    }
+  root.set("has_model", first != nullptr);
+  if (!first) {
+    root.set("model_missing", "No case has a model.json; the model cannot be shown.");
+    return;
+  }
+  root.set("model_case", first->id());
+  const json& m = first->model;
+  root.set("gravity", vec_text(get(m, "gravity_m_s2")));
+  root.set("observe", str(m, "observe", "\u2013"));
+  mu::list bodies;
+  if (get(m, "bodies").is_array())
+    for (const json& b : m["bodies"]) {
+      mu::data d;
+      d.set("name", str(b, "name"));
+      d.set("r0", vec_text(get(b, "position_m")));
+      d.set("p0", vec_text(get(b, "euler_parameters")));
+      d.set("length", vec_text(get(b, "length_m")));
+      d.set("mass", vec_text(get(b, "mass_kg")));
+      d.set("inertia", vec_text(get(b, "inertia_kg_m2")));
+      bodies.push_back(d);
+    }
+  root.set("bodies", bodies);
+  mu::list joints;
+  if (get(m, "joints").is_array())
+    for (const json& j : m["joints"]) {
+      mu::data d;
+      d.set("name", str(j, "name"));
+      d.set("type", str(j, "type"));
+      d.set("body_i", str(j, "body_i", "\u2013"));
+      d.set("body_j", str(j, "body_j", "\u2013"));
+      std::string details;
+      for (auto it = j.begin(); it != j.end(); ++it) {
+        if (it.key() == "name" || it.key() == "type" || it.key() == "body_i" || it.key() == "body_j") continue;
+        details += (details.empty() ? "" : "; ") + it.key() + " = " + value_text(it.value());
+      }
+      d.set("details", details.empty() ? "\u2013" : details);
+      joints.push_back(d);
+    }
+  root.set("joints", joints);
+  mu::list ankle, forces;
+  for (const CaseData& c : run.cases) {
+    if (!c.model.is_object()) continue;
+    if (get(c.model, "joints").is_array())
+      for (const json& j : c.model["joints"]) {
+        std::string type = str(j, "type");
+        if (type != "universal" && type != "modified_universal" && type != "classical_universal") continue;
+        mu::data d;
+        d.set("id", c.id());
+        d.set("type", type);
+        d.set("pj", vec_text(get(j, "point_j_m")));
+        d.set("pi", vec_text(get(j, "point_i_m")));
+        d.set("si", vec_text(get(j, "axis_i")));
+        d.set("sj", vec_text(get(j, "axis_j")));
+        d.set("l", get(j, "link_length_m").is_null() ? std::string(type == "universal" ? "0 (classical)" : "\u2013")
+                                                      : value_text(get(j, "link_length_m")));
+        ankle.push_back(d);
+      }
+    mu::data fr;
+    fr.set("id", c.id());
+    mu::list items;
+    if (get(c.model, "forces").is_array())
+      for (const json& f : c.model["forces"]) {
+        mu::data it;
+        it.set("type", str(f, "type", "?"));
+        std::vector<std::string> params;
+        for (auto p = f.begin(); p != f.end(); ++p)
+          if (p.key() != "type") params.push_back(p.key() + " = " + value_text(p.value()));
+        it.set("params", strings(params));
+        items.push_back(it);
+      }
+    fr.set("items", items);
+    forces.push_back(fr);
+  }
+  root.set("ankle", ankle);
+  root.set("forces", forces);
+}
+
+void solver_data(const RunData& run, mu::data& root) {
+  std::vector<std::string> cols;
+  for (const CaseData& c : run.cases) {
+    const json& s = get(c.entry, "solver");
+    if (!s.is_object()) continue;
+    for (auto it = s.begin(); it != s.end(); ++it)
+      if (std::find(cols.begin(), cols.end(), it.key()) == cols.end()) cols.push_back(it.key());
+  }
+  std::sort(cols.begin(), cols.end());
+  root.set("solver_columns", strings(cols));
+  mu::list rows;
+  for (const CaseData& c : run.cases) {
+    mu::data r;
+    r.set("id", c.id());
+    r.set("horizon", vec_text(get(c.entry, "horizon_s")));
+    r.set("step", vec_text(get(c.entry, "report_step_s")));
+    std::vector<std::string> vals;
+    const json& s = get(c.entry, "solver");
+    for (const std::string& k : cols) vals.push_back(s.is_object() && s.contains(k) ? value_text(s[k]) : "\u2013");
+    r.set("values", strings(vals));
+    rows.push_back(r);
+  }
+  root.set("solver_rows", rows);
+}
+
+void provenance_data(const RunData& run, mu::data& root) {
+  const json& prog = get(run.manifest, "program");
+  root.set("program_name", str(prog, "name", "talus"));
+  root.set("program_version", str(prog, "version", TALUS_VERSION));
+  const json& exp = get(run.manifest, "experiment");
+  std::string sha = str(exp, "sha256", "not recorded");
+  root.set("experiment_file", str(exp, "file", "experiment.json"));
+  root.set("experiment_sha", sha);
+  root.set("experiment_sha_short", sha.size() > 16 ? sha.substr(0, 16) + "\u2026" : sha);
+  mu::list libs;
+  const json& l = get(run.manifest, "libraries");
+  if (l.is_object())
+    for (auto it = l.begin(); it != l.end(); ++it) {
+      mu::data d;
+      d.set("name", it.key());
+      d.set("version", value_text(it.value()));
+      libs.push_back(d);
+    }
+  root.set("libraries", libs);
+  const json& r = get(run.manifest, "render");
+  std::string render = "not rendered (no \"render\" entry in the manifest, e.g. a run with --no-render)";
+  if (r.is_object() && !r.empty()) {
+    render = str(r, "gl", "GL");
+    std::string details;
+    for (const char* k : {"gl_vendor", "gl_renderer", "gl_version"}) {
+      std::string v = str(r, k);
+      if (!v.empty()) details += (details.empty() ? "" : ", ") + v;
+    }
+    if (!details.empty()) render += ": " + details;
+  }
+  root.set("render", render);
+  root.set("experiment_text", run.experiment_text.empty() ? std::string("(experiment.json is missing)") : run.experiment_text);
+  root.set("manifest_text", run.manifest.dump(2));
+  root.set("notes", strings(run.notes));
+  root.set("has_notes", !run.notes.empty());
+}
+
+Built build(const RunData& run) {
+  Built out;
+  mu::data root;
+  root.set("css", std::string(kReportCss));
+
+  std::string name = str(run.experiment, "name");
+  root.set("title", name.empty() ? std::string("talus report: the ankle joint complex") : "talus report: " + name);
+
+  root.set("findings", findings_data(run, root));
+  int n_ok = 0, n_failed = 0;
+  root.set("cases", cases_data(run, n_ok, n_failed));
+  root.set("n_cases", std::to_string(run.cases.size()));
+  root.set("n_ok", std::to_string(n_ok));
+  if (n_failed > 0) root.set("n_failed", std::to_string(n_failed));
+
+  // figures
+  std::vector<FigureSpec> figs = build_figures(run);
+  mu::list sections, toc;
+  {
+    mu::data t;
+    t.set("href", "findings");
+    t.set("label", "Findings of the paper, checked");
+    toc.push_back(t);
+    mu::data c;
+    c.set("href", "cases");
+    c.set("label", "Cases and their cost");
+    toc.push_back(c);
+  }
+  int number = 3, beyond = 0;
+  for (const SectionDef& s : kSections) {
+    mu::list items, children;
+    for (const FigureSpec& f : figs) {
+      if (f.section != s.key) continue;
+      auto [w, h] = svg::figure_size(f.fig);
+      mu::data d;
+      std::string svg_rel = "figures/" + f.fig.id + ".svg", csv_rel = "figures/" + f.fig.id + ".csv";
+      d.set("anchor", f.fig.id);
+      std::string label = f.number.empty() ? "Fig. B" + std::to_string(++beyond) : "Fig. " + f.number;
+      d.set("label", label + ": " + f.heading);
+      d.set("svg", svg_rel);
+      d.set("csv", csv_rel);
+      d.set("svg_name", f.fig.id + ".svg");
+      d.set("csv_name", f.fig.id + ".csv");
+      d.set("width", svg::fixed(w, 0));
+      d.set("height", svg::fixed(h, 0));
+      d.set("alt", f.fig.title);
+      d.set("caption", f.caption);
+      d.set("notes", strings(f.notes));
+      d.set("has_notes", !f.notes.empty());
+      items.push_back(d);
+      mu::data ch;
+      ch.set("href", f.fig.id);
+      ch.set("label", label + " " + f.heading);
+      children.push_back(ch);
+      out.files.emplace_back(svg_rel, svg::render_svg(f.fig));
+      out.files.emplace_back(csv_rel, svg::render_csv(f.fig));
+    }
+    mu::data sec;
+    sec.set("id", s.id);
+    sec.set("number", std::to_string(number));
+    sec.set("title", s.title);
+    sec.set("intro", s.intro);
+    sec.set("figures", items);
+    if (std::string(s.key) == "cost" && run.has_cost) {
+      sec.set("cost_table", true);
+      sec.set("cost_rows", cost_rows(run));
+      mu::data ch;
+      ch.set("href", "cost-table");
+      ch.set("label", "Cost runs (table)");
+      children.push_back(ch);
+    }
+    sections.push_back(sec);
+    mu::data t;
+    t.set("href", s.id);
+    t.set("label", s.title);
+    t.set("has_children", !children.empty());
+    t.set("children", children);
+    toc.push_back(t);
+    ++number;
+  }
+  root.set("sections", sections);
+
+  bool any_pictures = false;
+  root.set("pictures", pictures_data(run, any_pictures));
+  if (!any_pictures) root.set("pictures_none", "No snapshots or videos in this run folder (rendering was off or failed).");
+  root.set("pictures_number", std::to_string(number++));
+  root.set("model_number", std::to_string(number++));
+  root.set("solver_number", std::to_string(number++));
+  root.set("provenance_number", std::to_string(number++));
+  for (auto [href, label] : {std::pair{"pictures", "Pictures: snapshots and videos"}, std::pair{"model", "The model as used"},
+                             std::pair{"solver", "Solver settings"}, std::pair{"provenance", "Provenance"}}) {
+    mu::data t;
+    t.set("href", href);
+    t.set("label", label);
+    toc.push_back(t);
+  }
+  root.set("toc", toc);
+  model_data(run, root);
+  solver_data(run, root);
+  provenance_data(run, root);
+
+  mu::mustache tmpl{std::string(kIndexTemplate)};
+  if (!tmpl.is_valid()) throw Error("reports/templates/index.html.mustache: " + tmpl.error_message());
+  std::string html = tmpl.render(root);
+  if (!tmpl.is_valid()) throw Error("reports/templates/index.html.mustache: " + tmpl.error_message());
+  out.files.emplace_back("index.html", std::move(html));
+  return out;
+}
+
+}  // namespace
+
+void write_report(const fs::path& run_dir) {
+  RunData run = load_run(run_dir);
+  Built b = build(run);  // everything in memory before the first write
+  std::error_code ec;
+  fs::create_directories(run_dir / "figures", ec);
+  if (ec) throw IoError((run_dir / "figures").string() + ": cannot create: " + ec.message());
+  // figures first, index.html last: a reader never sees an index that points at missing figures
+  for (const auto& [rel, data] : b.files) io::write_file(run_dir / rel, data);
+}
+
+}  // namespace talus::reports

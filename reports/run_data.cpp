@@ -1,0 +1,281 @@
+// Loading a run folder for the report (see run_data.h).
+#include "reports/run_data.h"
+
+#include <algorithm>
+#include <cerrno>
+#include <cstdlib>
+#include <system_error>
+
+#include "io/errors.h"
+#include "io/io.h"
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace talus::reports {
+
+int CsvTable::column(const std::string& name) const {
+  auto it = std::find(columns.begin(), columns.end(), name);
+  return it == columns.end() ? -1 : static_cast<int>(it - columns.begin());
+}
+
+CsvTable parse_csv(const std::string& text, const std::string& file_name) {
+  CsvTable t;
+  std::vector<std::string> row;
+  std::string cell;
+  bool quoted = false, cell_started = false;
+  int line = 1, row_line = 1;
+  auto end_row = [&] {
+    row.push_back(cell);
+    cell.clear();
+    cell_started = false;
+    if (row.size() == 1 && row[0].empty()) {  // blank line
+      row.clear();
+      return;
+    }
+    if (t.columns.empty()) {
+      t.columns = std::move(row);
+    } else {
+      if (row.size() != t.columns.size())
+        throw ConfigError(file_name + ":" + std::to_string(row_line) + ": expected " +
+                          std::to_string(t.columns.size()) + " cells, got " + std::to_string(row.size()));
+      t.rows.push_back(std::move(row));
+    }
+    row.clear();
+  };
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    char c = text[i];
+    if (quoted) {
+      if (c == '"') {
+        if (i + 1 < text.size() && text[i + 1] == '"') {
+          cell += '"';
+          ++i;
+        } else {
+          quoted = false;
+        }
+      } else {
+        if (c == '\n') ++line;
+        cell += c;
+      }
+      continue;
+    }
+    if (c == '"' && !cell_started) {
+      quoted = cell_started = true;
+    } else if (c == ',') {
+      row.push_back(cell);
+      cell.clear();
+      cell_started = false;
+    } else if (c == '\n') {
+      end_row();
+      row_line = ++line;
+    } else if (c != '\r') {
+      cell += c;
+      cell_started = true;
+    }
+  }
+  if (quoted) throw ConfigError(file_name + ":" + std::to_string(row_line) + ": unterminated quoted cell");
+  if (!cell.empty() || !row.empty()) end_row();
+  if (t.columns.empty()) throw ConfigError(file_name + ":1: expected a header line, got an empty file");
+  return t;
+}
+
+bool Series::has(const std::string& name) const {
+  return std::find(columns.begin(), columns.end(), name) != columns.end();
+}
+
+const std::vector<double>& Series::at(const std::string& name) const {
+  auto it = std::find(columns.begin(), columns.end(), name);
+  if (it == columns.end()) throw ConfigError("timeseries.csv: expected a column \"" + name + "\", got none");
+  return cols[static_cast<std::size_t>(it - columns.begin())];
+}
+
+const CaseData* RunData::find(const std::string& study, const std::string& name) const {
+  for (const CaseData& c : cases)
+    if (c.study == study && c.name == name) return &c;
+  return nullptr;
+}
+
+namespace {
+
+double parse_number(const std::string& s, const std::string& where) {
+  const char* b = s.c_str();
+  char* end = nullptr;
+  errno = 0;
+  double v = std::strtod(b, &end);
+  while (end && (*end == ' ' || *end == '\t')) ++end;
+  if (end == b || (end && *end != '\0'))
+    throw ConfigError(where + ": expected a number, got \"" + s + "\"");
+  return v;  // overflow gives ±inf, which plots as a gap
+}
+
+Series load_series(const fs::path& file, const std::string& shown) {
+  CsvTable t = parse_csv(io::read_file(file), shown);
+  Series s;
+  s.columns = t.columns;
+  s.cols.assign(t.columns.size(), std::vector<double>(t.rows.size()));
+  for (std::size_t i = 0; i < t.rows.size(); ++i)
+    for (std::size_t j = 0; j < t.columns.size(); ++j)
+      s.cols[j][i] = parse_number(t.rows[i][j], shown + ":" + std::to_string(i + 2) + ": column " + t.columns[j]);
+  return s;
+}
+
+json load_json(const fs::path& file) { return io::JsonDoc::load(file).root(); }
+
+// frames/<camera>-t0.100.png, frames/<camera>-strip.png
+void scan_frames(const fs::path& run_dir, CaseData& c) {
+  fs::path dir = run_dir / c.dir / "frames";
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) return;
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir, ec))
+    if (e.is_regular_file() && e.path().extension() == ".png") names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  for (const std::string& n : names) {
+    std::string stem = n.substr(0, n.size() - 4);
+    Frame f;
+    f.file = c.dir + "/frames/" + n;
+    if (stem.size() > 6 && stem.compare(stem.size() - 6, 6, "-strip") == 0) {
+      f.camera = stem.substr(0, stem.size() - 6);
+      f.label = "strip";
+      c.strips.push_back(f);
+      continue;
+    }
+    auto dash = stem.rfind("-t");
+    if (dash != std::string::npos) {
+      const std::string num = stem.substr(dash + 2);
+      char* end = nullptr;
+      double t = std::strtod(num.c_str(), &end);
+      if (!num.empty() && end && *end == '\0') {
+        f.camera = stem.substr(0, dash);
+        f.t = t;
+        f.label = "t = " + num + " s";
+        c.frames.push_back(f);
+        continue;
+      }
+    }
+    f.camera = stem;
+    f.label = stem;
+    c.frames.push_back(f);
+  }
+  std::stable_sort(c.frames.begin(), c.frames.end(), [](const Frame& a, const Frame& b) {
+    return a.camera != b.camera ? a.camera < b.camera : a.t < b.t;
+  });
+}
+
+void scan_videos(const fs::path& run_dir, CaseData& c) {
+  std::error_code ec;
+  fs::path dir = run_dir / c.dir;
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    if (!e.is_regular_file()) continue;
+    std::string n = e.path().filename().string(), ext = e.path().extension().string();
+    if (n.rfind("video", 0) == 0 && (ext == ".webm" || ext == ".mp4")) names.push_back(n);
+  }
+  std::sort(names.begin(), names.end(), [](const std::string& a, const std::string& b) {
+    // webm first (what the renderer writes by default), then by name
+    bool wa = a.size() > 5 && a.compare(a.size() - 5, 5, ".webm") == 0;
+    bool wb = b.size() > 5 && b.compare(b.size() - 5, 5, ".webm") == 0;
+    return wa != wb ? wa : a < b;
+  });
+  for (const std::string& n : names) c.videos.push_back(c.dir + "/" + n);
+}
+
+std::string str_or(const json& j, const char* key, const std::string& def) {
+  if (j.is_object() && j.contains(key) && j[key].is_string()) return j[key].get<std::string>();
+  return def;
+}
+
+}  // namespace
+
+RunData load_run(const fs::path& run_dir) {
+  RunData r;
+  r.dir = run_dir;
+  std::error_code ec;
+  if (!fs::is_directory(run_dir, ec)) throw MissingInputError(run_dir.string() + ": not a run folder (no such directory)");
+  r.manifest = load_json(run_dir / "manifest.json");
+  if (!r.manifest.is_object()) throw ConfigError((run_dir / "manifest.json").string() + ": expected an object");
+
+  if (fs::exists(run_dir / "experiment.json", ec)) {
+    r.experiment_text = io::read_file(run_dir / "experiment.json");
+    try {
+      r.experiment = io::JsonDoc::parse(r.experiment_text, (run_dir / "experiment.json").string()).root();
+    } catch (const Error& e) {
+      r.notes.push_back(std::string("experiment.json does not parse: ") + e.what());
+    }
+  } else {
+    r.notes.push_back("experiment.json is missing");
+  }
+
+  if (fs::exists(run_dir / "findings.json", ec)) {
+    r.findings = load_json(run_dir / "findings.json");
+  } else {
+    r.notes.push_back("findings.json is missing: the findings were not evaluated");
+  }
+
+  if (fs::exists(run_dir / "cost.csv", ec)) {
+    std::string shown = (run_dir / "cost.csv").string();
+    CsvTable t = parse_csv(io::read_file(run_dir / "cost.csv"), shown);
+    int is = t.column("study"), ic = t.column("case"), ih = t.column("horizon_s"), ist = t.column("status");
+    if (is < 0 || ic < 0 || ih < 0)
+      throw ConfigError(shown + ":1: expected columns study,case,horizon_s, got \"" + [&] {
+        std::string h;
+        for (const auto& c : t.columns) h += (h.empty() ? "" : ",") + c;
+        return h;
+      }() + "\"");
+    for (std::size_t i = 0; i < t.rows.size(); ++i) {
+      const auto& row = t.rows[i];
+      CostRow c;
+      c.study = row[static_cast<std::size_t>(is)];
+      c.name = row[static_cast<std::size_t>(ic)];
+      c.status = ist >= 0 ? row[static_cast<std::size_t>(ist)] : "ok";
+      std::string where = shown + ":" + std::to_string(i + 2);
+      c.horizon_s = parse_number(row[static_cast<std::size_t>(ih)], where + ": column horizon_s");
+      for (std::size_t j = 0; j < t.columns.size(); ++j) {
+        const std::string& col = t.columns[j];
+        if (col == "study" || col == "case" || col == "horizon_s" || col == "status") continue;
+        if (row[j].empty()) continue;
+        c.values[col] = parse_number(row[j], where + ": column " + col);
+      }
+      r.cost.push_back(std::move(c));
+    }
+    r.has_cost = true;
+  } else {
+    r.notes.push_back("cost.csv is missing: no cost figures");
+  }
+
+  const json& cases = r.manifest.value("cases", json::array());
+  if (!cases.is_array()) throw ConfigError((run_dir / "manifest.json").string() + ": /cases: expected an array");
+  for (const json& e : cases) {
+    CaseData c;
+    c.entry = e;
+    c.study = str_or(e, "study", "");
+    c.name = str_or(e, "case", "");
+    c.dir = str_or(e, "dir", c.study + "/" + c.name);
+    c.status = str_or(e, "status", "ok");
+    c.error = str_or(e, "error", "");
+    fs::path cdir = run_dir / c.dir;
+    if (fs::exists(cdir / "model.json", ec)) {
+      try {
+        c.model = load_json(cdir / "model.json");
+      } catch (const Error& err) {
+        r.notes.push_back(c.id() + ": " + err.what());
+      }
+    }
+    if (c.status == "ok") {
+      if (fs::exists(cdir / "timeseries.csv", ec)) {
+        c.ts = load_series(cdir / "timeseries.csv", (cdir / "timeseries.csv").string());
+      } else {
+        c.ts_error = "timeseries.csv is missing";
+        r.notes.push_back(c.id() + ": timeseries.csv is missing");
+      }
+    } else {
+      c.ts_error = "the case failed";
+    }
+    scan_frames(run_dir, c);
+    scan_videos(run_dir, c);
+    r.cases.push_back(std::move(c));
+  }
+  return r;
+}
+
+}  // namespace talus::reports

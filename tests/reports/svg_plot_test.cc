@@ -1,0 +1,104 @@
+// The plotting module: 1-2-5 ticks, decimation that keeps extrema, deterministic numbers.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "reports/svg_plot.h"
+#include "tests/reports/test_util.h"
+
+using namespace talus::reports;
+
+TEST(NiceTicks, StepsAreOneTwoOrFiveTimesAPowerOfTenAndCoverTheRange) {
+  struct Case { double lo, hi, step; };
+  for (Case c : {Case{0, 4.7, 1}, Case{0, 5, 1}, Case{-0.0123, 0.0456, 0.01}, Case{0.02, 0.09, 0.01},
+                 Case{-3.2, 17.0, 5}, Case{1e-4, 9e-4, 2e-4}, Case{0, 12000, 2000}}) {
+    svg::Ticks t = svg::nice_ticks(c.lo, c.hi, 5);
+    EXPECT_NEAR(t.step, c.step, 1e-12 * c.step) << c.lo << ".." << c.hi;
+    EXPECT_LE(t.lo, c.lo);
+    EXPECT_GE(t.hi, c.hi);
+    EXPECT_LT(t.lo, c.lo + t.step);
+    EXPECT_GT(t.hi, c.hi - t.step);
+    ASSERT_GE(t.values.size(), 3u);
+    for (double v : t.values) EXPECT_NEAR(std::remainder(v, t.step), 0.0, 1e-9 * t.step);
+  }
+}
+
+TEST(NiceTicks, SmallAndLargeRangesTakeOutAPowerOfTen) {
+  svg::Ticks small = svg::nice_ticks(-0.0031, 0.0042, 5);
+  EXPECT_EQ(small.exponent, -3);
+  EXPECT_EQ(small.decimals, 0);  // labels -3 .. 4 (x10^-3)
+  svg::Ticks plain = svg::nice_ticks(0.02, 0.09, 5);
+  EXPECT_EQ(plain.exponent, 0);
+  EXPECT_EQ(plain.decimals, 2);
+  svg::Ticks flat = svg::nice_ticks(0.5, 0.5, 5);  // a constant series still gets an axis
+  EXPECT_LT(flat.lo, 0.5);
+  EXPECT_GT(flat.hi, 0.5);
+}
+
+TEST(Decimate, KeepsOrderFirstLastAndEveryExtremum) {
+  const std::size_t n = 100000;
+  std::vector<double> x(n), y(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    x[i] = static_cast<double>(i) * 1e-4;
+    y[i] = std::sin(x[i]);
+  }
+  y[77777] = 5.0;    // a one-sample spike
+  y[31234] = -4.0;   // and a dip
+  auto idx = svg::decimate(x, y, 2000);
+  EXPECT_LE(idx.size(), 2001u);
+  EXPECT_EQ(idx.front(), 0u);
+  EXPECT_EQ(idx.back(), n - 1);
+  for (std::size_t k = 1; k < idx.size(); ++k) EXPECT_LT(idx[k - 1], idx[k]);
+  EXPECT_TRUE(std::binary_search(idx.begin(), idx.end(), 77777u));
+  EXPECT_TRUE(std::binary_search(idx.begin(), idx.end(), 31234u));
+  // a short series is kept whole
+  std::vector<double> a{1, 2, 3}, b{3, 1, 2};
+  EXPECT_EQ(svg::decimate(a, b, 2000).size(), 3u);
+}
+
+TEST(Numbers, FixedFormattingIsLocaleFreeAndHasNoNegativeZero) {
+  EXPECT_EQ(svg::fixed(-0.00001, 2), "0.00");
+  EXPECT_EQ(svg::fixed(1.25, 1), "1.2");  // round-half-even of the binary value 1.25
+  EXPECT_EQ(svg::fixed(12.3456, 3), "12.346");
+  EXPECT_EQ(svg::general(0.000123456789, 4), "0.0001235");
+  EXPECT_EQ(svg::general(-0.0, 6), "0");
+}
+
+TEST(RenderSvg, APanelWithALogAxisAndBarsParses) {
+  svg::Figure f;
+  f.id = "t";
+  f.title = "test <&> figure";
+  f.cols = 2;
+  svg::Panel log;
+  log.title = "(a) log";
+  log.xlabel = "t [s]";
+  log.ylabel = "|Phi| [-]";
+  log.log_y = true;
+  svg::Series s;
+  s.label = "a";
+  s.x = {0, 1, 2, 3};
+  s.y = {0, 1e-12, 1e-10, 1e-11};  // the zero is not drawn on a log axis
+  log.series.push_back(s);
+  svg::Panel bars;
+  bars.categories = {"one", "two"};
+  bars.xlabel = "case";
+  bars.ylabel = "n [-]";
+  svg::Series b1, b2;
+  b1.kind = b2.kind = svg::Kind::Bars;
+  b1.label = "c";
+  b2.label = "m";
+  b1.y = {10, 20};
+  b2.y = {12, std::nan("")};
+  bars.series = {b1, b2};
+  f.panels = {log, bars};
+  std::string out = svg::render_svg(f);
+  auto doc = talus::reports::testing::parse_xml(out);
+  ASSERT_EQ(doc.error, "") << out;
+  EXPECT_EQ(doc.by_class("path", "series").size(), 3u);
+  EXPECT_EQ(doc.by_class("text", "axis-label").size(), 4u);
+  EXPECT_EQ(doc.by_class("text", "bar-value").size(), 3u);  // the NaN bar is left out
+  EXPECT_EQ(svg::series_count(f), 3u);
+  EXPECT_EQ(out, svg::render_svg(f));
+  auto [w, h] = svg::figure_size(f);
+  EXPECT_NE(out.find("width=\"" + svg::fixed(w, 1) + "\" height=\"" + svg::fixed(h, 1) + "\""), std::string::npos);
+}
