@@ -63,15 +63,6 @@ int write_all(int fd, const char* data, size_t size) {
   return 0;
 }
 
-// best-effort fsync of a folder, so that a rename inside it survives a power loss
-void sync_dir(const fs::path& dir) {
-  int fd = ::open(dir.empty() ? "." : dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  if (fd >= 0) {
-    ::fsync(fd);
-    ::close(fd);
-  }
-}
-
 }  // namespace
 
 void write_file(const fs::path& path, std::string_view data) {
@@ -101,7 +92,8 @@ void write_file(const fs::path& path, std::string_view data) {
     ::unlink(tmp.c_str());
     throw_write_error(path, err);
   }
-  sync_dir(dir);
+  // the folder itself is not fsynced here (that would double the cost of every small file);
+  // StagedRun::commit syncs the whole file system once before renaming the run into place
 }
 
 std::string read_file(const fs::path& path) {

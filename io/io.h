@@ -61,6 +61,10 @@ std::string sha256_file(const std::filesystem::path& path);
 // Everything of a run is written into a staging folder beside the target; commit() adds the
 // file list (path, size, SHA-256) to manifest.json and renames the staging folder into place,
 // so an existing run folder is never modified until its replacement is complete.
+// The staging folder is `<parent>/.<name>.staging-<pid>` and holds a file INCOMPLETE until
+// commit(). commit() swaps staging and target with renameat2(RENAME_EXCHANGE) where the file
+// system supports it (the target path always holds a complete run), otherwise renames the target
+// to `<parent>/.<name>.old-<pid>` and the staging folder to the target; then removes the old run.
 class StagedRun {
  public:
   explicit StagedRun(std::filesystem::path target);  // CantCreateError if not creatable
@@ -69,7 +73,7 @@ class StagedRun {
   ~StagedRun();  // not committed: the staging folder is removed
   const std::filesystem::path& dir() const { return staging_; }
   const std::filesystem::path& target() const { return target_; }
-  void commit();
+  void commit();  // IoError if the file list, the sync or a rename fails (nothing is replaced then)
 
  private:
   std::filesystem::path target_, staging_;

@@ -99,7 +99,17 @@ void StagedRun::commit() {
   if (::unlink((staging_ / kMarker).c_str()) != 0 && errno != ENOENT)
     fail("cannot remove " + (staging_ / kMarker).string(), errno);
   write_file_list(staging_);
-  sync_dir(staging_);
+  // every file was fsynced by write_file; syncfs also makes the folder entries durable, so the
+  // run that is renamed into place survives a power loss as a whole, and reports late write
+  // errors (Linux >= 5.8) before anything is renamed
+  {
+    const int fd = ::open(staging_.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (fd < 0) fail("cannot open " + staging_.string(), errno);
+    const int rc = ::syncfs(fd);
+    const int err = errno;
+    ::close(fd);
+    if (rc != 0) fail("cannot sync " + staging_.string(), err);
+  }
 
   std::error_code ec;
   if (fs::exists(fs::symlink_status(target_))) {
