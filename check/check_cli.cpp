@@ -21,10 +21,13 @@ void register_cli(CLI::App& app, cli::Context& ctx) {
   auto args = std::make_shared<CliArgs>();
   CLI::App* sub = app.add_subcommand(
       "check",
-      "Compare a run folder with a baseline run folder: time series, solver counters, images and video "
-      "frames. Exit 0 same within tolerance, 1 differences, 2 usage or unreadable input. Writes "
-      "RUN_DIR/check.json, RUN_DIR/check.html and RUN_DIR/check/. With --update, writes or refreshes the "
-      "baseline from the run instead.");
+      "compare a run folder with a baseline (time series, solver counters, images, video frames); "
+      "--update writes the baseline");
+  sub->footer(
+      "Exit codes: 0 same within tolerance, 1 differences, 2 usage error or unreadable input.\n"
+      "Writes RUN_DIR/check.json, RUN_DIR/check.html and RUN_DIR/check/ (actual/expected/diff images).\n"
+      "With --update, writes or refreshes BASE_DIR from RUN_DIR instead, listing what changed.\n"
+      "Tolerances and the check-file schema: check/README.md.");
   // RUN_DIR and --baseline are checked in the callback so that a usage error exits with 2
   sub->add_option("RUN_DIR", args->run_dir, "run folder to check (written by talus run)");
   sub->add_option("--baseline", args->baseline_dir, "baseline folder (written by talus check --update)");

@@ -63,7 +63,14 @@ struct Checker {
   // --- manifest ------------------------------------------------------------------------
   void compare_counters(const json& a, const json& b, const std::string& case_id, const std::string& where,
                         const char* kind) {
-    for (const char* k : kCounters) {
+    // the named counters first, then any other numeric counter of either side (bad_states, ...)
+    std::vector<std::string> keys(std::begin(kCounters), std::end(kCounters));
+    for (const json* side : {&b, &a})
+      if (side->is_object())
+        for (auto it = side->begin(); it != side->end(); ++it)
+          if (it.value().is_number() && std::find(keys.begin(), keys.end(), it.key()) == keys.end()) keys.push_back(it.key());
+    for (const std::string& key : keys) {
+      const char* k = key.c_str();
       bool ha = a.is_object() && a.contains(k) && a[k].is_number();
       bool hb = b.is_object() && b.contains(k) && b[k].is_number();
       if (!ha && !hb) continue;
@@ -92,10 +99,13 @@ struct Checker {
     }
   }
 
-  static const json& counters_of(const json& entry) {
-    static const json empty = json::object();
+  // the "counters" object of a case or cost entry (or the named counters at its top level)
+  static json counters_of(const json& entry) {
     if (entry.contains("counters") && entry["counters"].is_object()) return entry["counters"];
-    return entry.is_object() ? entry : empty;
+    json c = json::object();
+    for (const char* k : kCounters)
+      if (entry.is_object() && entry.contains(k)) c[k] = entry[k];
+    return c;
   }
 
   void compare_cost() {
