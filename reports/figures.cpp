@@ -602,7 +602,7 @@ FigureSpec fig_by_study(const RunData& run, const std::string& id, const std::st
         f.notes.push_back(sc.c->id() + ": timeseries.csv has no column " + col);
         continue;
       }
-      Series s = b.line(*sc.c, "t", col, std::string(kStudies[k][0]) + "/" + sc.label, sc.st);
+      Series s = b.line(*sc.c, "t", col, sc.label, sc.st);
       p.series.push_back(std::move(s));
     }
     f.fig.panels.push_back(std::move(p));

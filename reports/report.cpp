@@ -385,10 +385,10 @@ void model_data(const RunData& run, mu::data& root) {
       for (const json& f : c.model["forces"]) {
         mu::data it;
         it.set("type", str(f, "type", "?"));
-        std::vector<std::string> params;
+        std::string params;
         for (auto p = f.begin(); p != f.end(); ++p)
-          if (p.key() != "type") params.push_back(p.key() + " = " + value_text(p.value()));
-        it.set("params", strings(params));
+          if (p.key() != "type") params += (params.empty() ? "" : "; ") + p.key() + " = " + value_text(p.value());
+        if (!params.empty()) it.set("params", params);
         items.push_back(it);
       }
     fr.set("items", items);

@@ -13,7 +13,6 @@ namespace {
 
 constexpr const char* kFont = "DejaVu Sans, Helvetica, Arial, sans-serif";
 constexpr double kMarginLeft = 74, kMarginRight = 18, kMarginTop = 30, kMarginBottom = 50;
-constexpr double kLegendH = 30;
 constexpr double kTickFont = 12, kLabelFont = 13, kTitleFont = 14, kLegendFont = 13;
 
 std::string xml_escape(std::string_view s) {
@@ -93,6 +92,24 @@ Ticks span_ticks(double lo, double hi, int target) {
   return t;
 }
 
+// the widest tick label of a tick set, px
+double widest_label(const Ticks& t) {
+  double wmax = 0;
+  for (double v : t.values) wmax = std::max(wmax, 0.6 * kTickFont * static_cast<double>(tick_label(v, t).size()));
+  return wmax;
+}
+
+// x ticks whose labels do not collide: fewer steps until every label has room
+Ticks fitting_ticks(double lo, double hi, double w, int target) {
+  Ticks t = nice_ticks(lo, hi, target);
+  while (target > 2) {
+    double room = w / std::max<double>(1.0, static_cast<double>(t.values.size()) - 1.0);
+    if (widest_label(t) + 8 <= room) break;
+    t = nice_ticks(lo, hi, --target);
+  }
+  return t;
+}
+
 void panel_ranges(const Panel& p, Range& xr, Range& yr) {
   for (const Series& s : p.series) {
     if (s.kind == Kind::Bars) {
@@ -123,7 +140,7 @@ Axes make_axes(const Panel& p, double x0, double y0, double w, double h) {
     return a;
   }
   if (p.y_from_zero) yr.add(0);
-  a.xt = nice_ticks(xr.lo, xr.hi, w > 300 ? 6 : 5);
+  a.xt = fitting_ticks(xr.lo, xr.hi, w, w > 300 ? 6 : 5);
   if (p.log_y) {
     a.ylo_log = std::floor(std::log10(yr.lo));
     a.yhi_log = std::ceil(std::log10(yr.hi));
@@ -142,6 +159,8 @@ Axes make_axes(const Panel& p, double x0, double y0, double w, double h) {
     double cx = 0.5 * (a.xt.lo + a.xt.hi), cy = 0.5 * (a.yt.lo + a.yt.hi);
     int tx = w > 300 ? 6 : 5;
     a.xt = span_ticks(cx - 0.5 * s * w, cx + 0.5 * s * w, tx);
+    while (tx > 2 && widest_label(a.xt) + 8 > w / std::max<double>(1.0, static_cast<double>(a.xt.values.size()) - 1.0))
+      a.xt = span_ticks(cx - 0.5 * s * w, cx + 0.5 * s * w, --tx);
     a.yt = span_ticks(cy - 0.5 * s * h, cy + 0.5 * s * h, 5);
     // one tick step and one label format for both axes, so the grid is square
     if (a.xt.step != a.yt.step) {
@@ -279,8 +298,9 @@ void append_axes(std::string& out, const Axes& a, const Panel& p) {
             "\" text-anchor=\"end\" font-size=\"" + fixed(kTickFont, 0) + "\">" + label + "</text>\n";
   }
   if (!a.log_y && a.yt.exponent != 0)
-    text += "<text class=\"multiplier\" x=\"" + px(a.x0) + "\" y=\"" + px(a.y0 - 5) + "\" font-size=\"" +
-            fixed(kTickFont - 1, 0) + "\">\u00d7" + pow10_label(a.yt.exponent) + "</text>\n";
+    text += "<text class=\"multiplier\" x=\"" + px(right) + "\" y=\"" + px(a.y0 - 5) +
+            "\" text-anchor=\"end\" font-size=\"" + fixed(kTickFont - 1, 0) + "\">\u00d7" + pow10_label(a.yt.exponent) +
+            "</text>\n";
   if (!bars && a.xt.exponent != 0)
     text += "<text class=\"multiplier\" x=\"" + px(right) + "\" y=\"" + px(bottom + 30) +
             "\" text-anchor=\"end\" font-size=\"" + fixed(kTickFont - 1, 0) + "\">\u00d7" + pow10_label(a.xt.exponent) +
@@ -320,6 +340,31 @@ double text_width(const std::string& s, double font) {
     if ((c & 0xC0) != 0x80) ++chars;
   return 0.6 * font * static_cast<double>(chars);
 }
+
+struct LegendLayout {
+  std::vector<std::pair<double, double>> pos;  // text baseline start of each entry's sample
+  double height = 0;
+};
+
+// entries left to right, wrapping to a new row where the figure's width ends
+LegendLayout legend_layout(const std::vector<LegendEntry>& legend, double W) {
+  LegendLayout l;
+  if (legend.empty()) return l;
+  double x = kMarginLeft, y = 18;
+  for (const LegendEntry& e : legend) {
+    double w = 30 + text_width(e.label, kLegendFont) + 22;
+    if (x > kMarginLeft && x + w - 22 > W - 8) {
+      x = kMarginLeft;
+      y += 20;
+    }
+    l.pos.emplace_back(x, y);
+    x += w;
+  }
+  l.height = y + 12;
+  return l;
+}
+
+double figure_width(const Figure& fig) { return (kMarginLeft + fig.plot_w + kMarginRight) * std::max(fig.cols, 1); }
 
 }  // namespace
 
@@ -362,7 +407,7 @@ Ticks nice_ticks(double lo, double hi, int target) {
   t.hi = static_cast<double>(k1) * step;
   for (long k = k0; k <= k1; ++k) t.values.push_back(static_cast<double>(k) * step);
   double maxabs = std::max(std::fabs(t.lo), std::fabs(t.hi));
-  if (maxabs > 0 && (maxabs >= 1e4 || maxabs < 1e-2))
+  if (maxabs > 0 && (maxabs >= 1e5 || maxabs < 1e-2))
     t.exponent = 3 * static_cast<int>(std::floor(std::log10(maxabs) / 3.0));
   double scaled_step = step / std::pow(10.0, t.exponent);
   t.decimals = std::max(0, -static_cast<int>(std::floor(std::log10(scaled_step) + 1e-9)));
@@ -410,8 +455,9 @@ std::size_t series_count(const Figure& fig) {
 std::pair<double, double> figure_size(const Figure& fig) {
   const int cols = std::max(fig.cols, 1);
   const int rows = static_cast<int>((fig.panels.size() + static_cast<std::size_t>(cols) - 1) / static_cast<std::size_t>(cols));
-  const double legend_h = legend_of(fig).empty() ? 0 : kLegendH;
-  return {(kMarginLeft + fig.plot_w + kMarginRight) * cols, legend_h + (kMarginTop + fig.plot_h + kMarginBottom) * rows + 4};
+  const double W = figure_width(fig);
+  const double legend_h = legend_layout(legend_of(fig), W).height;
+  return {W, legend_h + (kMarginTop + fig.plot_h + kMarginBottom) * rows + 4};
 }
 
 std::string render_svg(const Figure& fig) {
@@ -420,8 +466,10 @@ std::string render_svg(const Figure& fig) {
   const double cell_w = kMarginLeft + fig.plot_w + kMarginRight;
   const double cell_h = kMarginTop + fig.plot_h + kMarginBottom;
   const auto legend = legend_of(fig);
-  const double legend_h = legend.empty() ? 0 : kLegendH;
-  const double W = cell_w * cols, H = legend_h + cell_h * rows + 4;
+  const double W = cell_w * cols;
+  const LegendLayout lay = legend_layout(legend, W);
+  const double legend_h = lay.height;
+  const double H = legend_h + cell_h * rows + 4;
 
   std::string out;
   out.reserve(1 << 16);
@@ -433,9 +481,10 @@ std::string render_svg(const Figure& fig) {
 
   // legend
   if (!legend.empty()) {
-    double x = kMarginLeft, y = 18;
     out += "<g class=\"legend\">\n";
-    for (const LegendEntry& e : legend) {
+    for (std::size_t i = 0; i < legend.size(); ++i) {
+      const LegendEntry& e = legend[i];
+      const double x = lay.pos[i].first, y = lay.pos[i].second;
       out += "<g class=\"legend-entry\">";
       if (e.kind == Kind::Marker) {
         out += "<circle cx=\"" + px(x + 12) + "\" cy=\"" + px(y - 4) + "\" r=\"4.5\" fill=\"" + e.style.color + "\"/>";
@@ -450,7 +499,6 @@ std::string render_svg(const Figure& fig) {
       }
       out += "<text x=\"" + px(x + 30) + "\" y=\"" + px(y) + "\" font-size=\"" + fixed(kLegendFont, 0) + "\">" +
              xml_escape(e.label) + "</text></g>\n";
-      x += 30 + text_width(e.label, kLegendFont) + 22;
     }
     out += "</g>\n";
   }
