@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <map>
 
@@ -116,8 +117,14 @@ void StagedRun::commit() {
     fs::remove_all(old, ec);
     // preferred: swap the two folders atomically, so that the target path always holds a
     // complete run (old or new); then move the old one aside and remove it
-    if (::renameat2(AT_FDCWD, staging_.c_str(), AT_FDCWD, target_.c_str(), RENAME_EXCHANGE) == 0) {
-      if (::rename(staging_.c_str(), old.c_str()) != 0) fail("cannot move the previous run aside", errno);
+    // (TALUS_NO_RENAME_EXCHANGE=1 forces the fallback below, for tests)
+    const bool exchange = std::getenv("TALUS_NO_RENAME_EXCHANGE") == nullptr;
+    if (exchange &&
+        ::renameat2(AT_FDCWD, staging_.c_str(), AT_FDCWD, target_.c_str(), RENAME_EXCHANGE) == 0) {
+      committed_ = true;  // the new run is in place; what follows only tidies up
+      sync_dir(parent);
+      fs::remove_all(::rename(staging_.c_str(), old.c_str()) == 0 ? old : staging_, ec);
+      return;
     } else {
       // filesystems without RENAME_EXCHANGE: target -> old, staging -> target. A crash between
       // the two leaves no folder at the target path (never a half-written one); the previous

@@ -139,9 +139,11 @@ TEST(StagedRun, SigkillInMidWriteLeavesThePreviousRunByteIdentical) {
   }
 }
 
-TEST(StagedRun, SigkillAroundCommitAlwaysLeavesACompleteRun) {
-  // a child commits runs in a loop; wherever the kill lands (writing, listing, renaming,
-  // removing the old folder), the target path holds a complete, verifiable run
+// a child commits runs in a loop; wherever the kill lands (writing, listing, renaming,
+// removing the old folder), the target path holds a complete, verifiable run; with
+// `exchange` false the commit uses two renames, and recover_stale_runs() puts the previous run
+// back if the kill fell between them
+void kill_around_commit(bool exchange) {
   ScratchDir d;
   make_run(d / "run", "gen0");
   for (int k = 0; k < 12; ++k) {
@@ -150,11 +152,12 @@ TEST(StagedRun, SigkillAroundCommitAlwaysLeavesACompleteRun) {
     const pid_t pid = ::fork();
     if (pid == 0) {
       ::close(ready[0]);
+      if (!exchange) ::setenv("TALUS_NO_RENAME_EXCHANGE", "1", 1);
       try {
         for (int gen = 1;; ++gen) {
           StagedRun run(d / "run");
           write_file(run.dir() / "manifest.json", json{{"tag", "gen" + std::to_string(gen)}}.dump());
-          for (int i = 0; i < 30; ++i)
+          for (int i = 0; i < 10; ++i)
             write_file(run.dir() / (std::string("f") + std::to_string(i)), std::string(2000 + i, static_cast<char>('a' + gen % 26)));
           run.commit();
           if (gen == 1 && ::write(ready[1], "x", 1) != 1) ::_exit(3);
@@ -167,7 +170,7 @@ TEST(StagedRun, SigkillAroundCommitAlwaysLeavesACompleteRun) {
     char c;
     ASSERT_EQ(::read(ready[0], &c, 1), 1);  // one generation committed
     ::close(ready[0]);
-    ::usleep(static_cast<useconds_t>(k * 700));
+    ::usleep(static_cast<useconds_t>(k * 5000));  // spread over a generation (~60 ms here)
     ::kill(pid, SIGKILL);
     int status = 0;
     ::waitpid(pid, &status, 0);
@@ -178,6 +181,39 @@ TEST(StagedRun, SigkillAroundCommitAlwaysLeavesACompleteRun) {
     EXPECT_TRUE(verify_run(d / "run")) << "iteration " << k;
     EXPECT_EQ(test::entries(d.path), std::vector<std::string>{"run"}) << "iteration " << k;
   }
+}
+
+TEST(StagedRun, SigkillAroundCommitAlwaysLeavesACompleteRun) { kill_around_commit(true); }
+
+TEST(StagedRun, SigkillAroundTwoRenameCommitLeavesARecoverableRun) { kill_around_commit(false); }
+
+TEST(StagedRun, TwoRenameCommitReplacesAnExistingFolder) {
+  ScratchDir d;
+  make_run(d / "run", "old");
+  ::setenv("TALUS_NO_RENAME_EXCHANGE", "1", 1);
+  make_run(d / "run", "new");
+  ::unsetenv("TALUS_NO_RENAME_EXCHANGE");
+  EXPECT_EQ(JsonDoc::load(d / "run/manifest.json").root()["tag"], "new");
+  EXPECT_EQ(test::entries(d.path), std::vector<std::string>{"run"});
+  EXPECT_TRUE(verify_run(d / "run"));
+}
+
+TEST(StagedRun, RecoverRestoresThePreviousRunOfADeadWriter) {
+  // the state a kill between the two renames leaves: no target, the previous run at .run.old-PID
+  ScratchDir d;
+  make_run(d / "run", "old");
+  const auto before = test::fingerprint(d / "run");
+  const pid_t dead = ::fork();  // a process that has exited: its pid names a dead writer
+  if (dead == 0) ::_exit(0);
+  ASSERT_GT(dead, 0);
+  ::waitpid(dead, nullptr, 0);
+  const auto old = d / (".run.old-" + std::to_string(dead));
+  fs::rename(d / "run", old);
+  const auto done = recover_stale_runs(d / "run");
+  ASSERT_EQ(done.size(), 1u);
+  EXPECT_EQ(done[0], "restored " + (d / "run").string() + " from " + old.string());
+  EXPECT_EQ(test::fingerprint(d / "run"), before);
+  EXPECT_EQ(test::entries(d.path), std::vector<std::string>{"run"});
 }
 
 TEST(StagedRun, ParentThatIsARegularFileIsCantCreate) {
