@@ -246,6 +246,13 @@ TEST_F(Check, ImageWithChangedBlockFailsAndWritesTriplet) {
   EXPECT_EQ(px(15, 35)[0], 255);
   EXPECT_EQ(px(15, 35)[1], 0);  // red inside the block
   EXPECT_EQ(px(80, 80)[0], px(80, 80)[1]);  // grey outside
+  const json j = read_json(run / "check.json");
+  bool listed = false;
+  for (const auto& d : j["differences"])
+    if (d["kind"] == "image")
+      listed = d["case"] == "free-motion/classical" && d["file"] == "free-motion/classical/frames/t0.050-front.png" &&
+               d["bad_pixels"] == 400 && d["total_pixels"] == kW * kH;
+  EXPECT_TRUE(listed) << j.dump(1);
   const std::string html = talus::io::read_file(run / "check.html");
   EXPECT_NE(html.find("<img src=\"check/free-motion/classical/frames/t0.050-front-diff.png\""), std::string::npos);
 }
@@ -547,6 +554,14 @@ TEST_F(Check, VideoFramesAreDecodedAndCompared) {
   EXPECT_EQ(r.exit_code, 1);
   ASSERT_EQ(of(r, "video_frames").size(), 1u);
   EXPECT_NE(of(r, "video_frames")[0].message.find("15 frames, baseline 20"), std::string::npos);
+}
+
+TEST_F(Check, CorruptVideoExits2NamingTheFile) {
+  tc::testing::write_mp4(base / "free-motion/classical/video.mp4", moving_frames(4, false));
+  talus::io::write_file(run / "free-motion/classical/video.mp4", "not a video at all");
+  tc::Result r = check();
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.error.find((run / "free-motion/classical/video.mp4").string()), std::string::npos) << r.error;
 }
 
 TEST_F(Check, MissingVideoFails) {
