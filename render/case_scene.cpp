@@ -98,6 +98,7 @@ void CaseScene::add_trail(Frame& f, double t) const {
   DrawLines trail;
   trail.strip = true;
   trail.on_top = true;
+  trail.width_px = 3;
   trail.colour = Vec4(0.85, 0.1, 0.1, 1);
   const auto& ts = poses_.times();
   for (size_t i = 0; i < ts.size() && ts[i] <= t + 1e-12; ++i) trail.points.push_back(track_[i]);
@@ -164,9 +165,8 @@ Frame CaseScene::silhouette(double t, const Camera& cam, const std::string& body
   const Pose pose = poses_.at(t);
   for (size_t k = 0; k < meshes_.placement.meshes.size(); ++k) {
     const auto& m = meshes_.placement.meshes[k];
-    const bool mine = m.follows == "body:" + body;
-    f.meshes.push_back({meshes_.ids[k], follow_transform(m.follows, model_, pose0_, pose) * initial_[k],
-                        mine ? Vec4(1, 1, 1, 1) : Vec4(0.25, 0.25, 0.25, 1)});
+    if (m.follows != "body:" + body) continue;
+    f.meshes.push_back({meshes_.ids[k], follow_transform(m.follows, model_, pose0_, pose) * initial_[k], Vec4(1, 1, 1, 1)});
   }
   return f;
 }

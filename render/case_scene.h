@@ -29,7 +29,7 @@ class CaseScene {
   const Model& model() const { return model_; }
   const Poses& poses() const { return poses_; }
   Vec3 com(double t, const std::string& body) const;  // a body's centre of mass at t
-  Frame silhouette(double t, const Camera& cam, const std::string& body) const;  // flat id render of one body's meshes
+  Frame silhouette(double t, const Camera& cam, const std::string& body) const;  // white on black: only the meshes that follow `body`
 
  private:
   void add_bones(Frame& f, const Pose& pose, double tint, const Pose* drawn) const;

@@ -40,7 +40,8 @@ namespace talus::render {
   X(PFNGLUNIFORM3FVPROC, Uniform3fv) X(PFNGLUNIFORM1IPROC, Uniform1i)                                 \
   X(PFNGLGENTEXTURESPROC, GenTextures) X(PFNGLDELETETEXTURESPROC, DeleteTextures)                     \
   X(PFNGLBINDTEXTUREPROC, BindTexture) X(PFNGLTEXIMAGE2DPROC, TexImage2D)                             \
-  X(PFNGLTEXPARAMETERIPROC, TexParameteri) X(PFNGLACTIVETEXTUREPROC, ActiveTexture)
+  X(PFNGLTEXPARAMETERIPROC, TexParameteri) X(PFNGLACTIVETEXTUREPROC, ActiveTexture)     \
+  X(PFNGLLINEWIDTHPROC, LineWidth)
 
 struct GlApi {
 #define TALUS_GL_MEMBER(type, name) type name = nullptr;

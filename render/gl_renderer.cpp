@@ -1,5 +1,6 @@
 #include "render/gl_renderer.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -296,6 +297,7 @@ Image Renderer::draw(const Frame& f) {
       gl_.BindVertexArray(lines_vao_);
       gl_.BindBuffer(GL_ARRAY_BUFFER, lines_vbo_);
       gl_.BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(buf.size() * sizeof(float)), buf.data(), GL_STREAM_DRAW);
+      gl_.LineWidth(static_cast<float>(std::max(1.0, l.width_px * height_ / 720.0)));
       gl_.DrawArrays(l.strip ? GL_LINE_STRIP : GL_LINES, 0, static_cast<GLsizei>(l.points.size()));
     }
   };

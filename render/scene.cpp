@@ -272,7 +272,7 @@ Camera named_camera(const std::string& name) {
   const double d = 1.35;
   if (name == "sagittal") return {target + Vec3(0, -d, 0), target, Vec3::UnitZ()};        // from the lateral side (-y)
   if (name == "frontal") return {target + Vec3(d, 0, 0), target, Vec3::UnitZ()};          // from the front, looking toward -x
-  if (name == "transverse") return {target + Vec3(0, 0, d), target, Vec3::UnitX()};       // from above, anterior up
+  if (name == "transverse") return {Vec3(0.09, 0, 1.05), Vec3(0.09, 0, 0), Vec3::UnitX()};  // from above, anterior up
   if (name == "oblique") return {target + d * Vec3(0.62, -0.68, 0.38).normalized(), target, Vec3::UnitZ()};
   throw ConfigError("camera: expected one of sagittal, frontal, transverse, oblique, got \"" + name + "\"");
 }

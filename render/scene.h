@@ -125,6 +125,7 @@ struct DrawLines {
   Vec4 colour;
   bool strip = false;  // else pairs
   bool on_top = false; // drawn after the bones without depth test (trails)
+  double width_px = 1;  // at 720 rows; scaled with the image height
 };
 struct Frame {
   Camera camera;

@@ -44,6 +44,7 @@ struct VideoWriter::State {
 VideoWriter::VideoWriter(const std::filesystem::path& path, const std::string& format, int width, int height, int fps)
     : s_(std::make_unique<State>()), path_(path), part_(path.string() + ".part") {
   const std::string where = path.string() + ": ";
+  av_log_set_level(AV_LOG_ERROR);  // no per-video encoder statistics on stderr
   if (format != "webm" && format != "mp4") throw ConfigError(where + "video format: expected webm or mp4, got " + format);
   if (width % 2 || height % 2) throw ConfigError(where + "video size must be even, got " + std::to_string(width) + "x" + std::to_string(height));
   const char* encoder = format == "webm" ? "libvpx-vp9" : "libx264";

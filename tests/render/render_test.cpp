@@ -1,0 +1,494 @@
+// Renderer tests (issue 4): meshes and their errors, settings, pose math, decoded-pixel image
+// regression against baselines, determinism in one and in two processes, OSMesa vs EGL, where
+// the foot is drawn, videos read back with libavformat, and the `render` subcommand.
+#include <gtest/gtest.h>
+
+#include <CLI/CLI.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+
+#include "io/errors.h"
+#include "io/io.h"
+#include "render/case_scene.h"
+#include "render/png_io.h"
+#include "render/render.h"
+#include "render/settings.h"
+#include "render/video.h"
+#include "tests/render/fixture.h"
+
+namespace fs = std::filesystem;
+using namespace talus;
+using namespace talus::render;
+
+namespace {
+
+fs::path out_dir() {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  fs::path d = fs::current_path() / "render_test_output" / (std::string(info->test_suite_name()) + "." + info->name());
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+// one fixture run folder shared by the tests that only read it
+const fs::path& fixture_dir() {
+  static const fs::path d = [] {
+    fs::path p = fs::current_path() / "render_test_output" / "fixture";
+    fs::remove_all(p);
+    test::write_fixture(p, nlohmann::json::object(), 1.0, 0.001,
+                        {test::FixtureCase{"free-motion", "modified", 0.0417}, test::FixtureCase{"free-motion", "classical", 0.0}});
+    return p;
+  }();
+  return d;
+}
+
+struct Gl {
+  std::unique_ptr<GlContext> ctx;
+  std::unique_ptr<Renderer> r;
+  std::unique_ptr<MeshSet> meshes;
+  explicit Gl(const std::string& kind) : ctx(make_gl_context(kind)), r(std::make_unique<Renderer>(*ctx)) {
+    meshes = std::make_unique<MeshSet>(MeshSet::load(default_placement(), *r));
+  }
+};
+
+Gl& osmesa() {
+  static Gl gl("osmesa");
+  gl.ctx->make_current();
+  return gl;
+}
+
+// the reference scene: fixture, modified joint, t = 0.5 s, given camera, 640x360, 4x MSAA, overlay on
+Image reference_frame(Gl& gl, const std::string& camera = "oblique", double t = 0.5) {
+  const CaseScene scene(*gl.meshes, fixture_dir() / "free-motion/modified", "free-motion / modified");
+  gl.r->set_target(640, 360, 4);
+  return gl.r->draw(scene.frame(t, named_camera(camera), true, true));
+}
+
+struct Diff {
+  long bad = 0, total = 0;
+  int max_delta = 0;
+  Image image;  // bad pixels red on a faded copy of `actual`
+  double bad_fraction() const { return total ? static_cast<double>(bad) / static_cast<double>(total) : 1.0; }
+};
+
+// a pixel is bad if any channel differs by more than 4/255
+Diff compare(const Image& actual, const Image& expected) {
+  Diff d;
+  d.image = actual;
+  if (actual.width != expected.width || actual.height != expected.height) {
+    d.total = d.bad = std::max<long>(1, static_cast<long>(actual.width) * actual.height);
+    return d;
+  }
+  d.total = static_cast<long>(actual.width) * actual.height;
+  for (long i = 0; i < d.total; ++i) {
+    int delta = 0;
+    for (int c = 0; c < 3; ++c)
+      delta = std::max(delta, std::abs(int(actual.rgba[4 * i + c]) - int(expected.rgba[4 * i + c])));
+    d.max_delta = std::max(d.max_delta, delta);
+    for (int c = 0; c < 3; ++c) d.image.rgba[4 * i + c] = static_cast<uint8_t>(200 + actual.rgba[4 * i + c] / 5);
+    if (delta > 4) {
+      ++d.bad;
+      d.image.rgba[4 * i] = 255, d.image.rgba[4 * i + 1] = 0, d.image.rgba[4 * i + 2] = 0;
+    }
+  }
+  return d;
+}
+
+// fails (with actual/expected/diff PNGs written) if more than 0.5 % of pixels are bad
+void expect_close(const Image& actual, const Image& expected, const fs::path& out, const std::string& what) {
+  const Diff d = compare(actual, expected);
+  if (d.bad_fraction() > 0.005) {
+    write_png(out / (what + "-actual.png"), actual);
+    write_png(out / (what + "-expected.png"), expected);
+    write_png(out / (what + "-diff.png"), d.image);
+  }
+  EXPECT_LE(d.bad_fraction(), 0.005) << what << ": " << d.bad << " of " << d.total << " pixels differ by more than 4/255 (max "
+                                     << d.max_delta << "); images in " << out;
+}
+
+std::string fingerprint(const Renderer& r) { return r.renderer() + " | " + r.version(); }
+
+std::string run_tool(const std::string& args) {
+  const std::string cmd = std::string(TALUS_RENDER_TOOL) + " " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  char buf[512];
+  while (p && fgets(buf, sizeof buf, p)) out += buf;
+  const int rc = p ? pclose(p) : -1;
+  EXPECT_EQ(rc, 0) << cmd << "\n" << out;
+  return out;
+}
+
+std::string write_bytes(const fs::path& p, const std::string& bytes) {
+  std::ofstream(p, std::ios::binary) << bytes;
+  return p.string();
+}
+
+std::string mesh_error(const fs::path& p) {
+  try {
+    load_mesh(p);
+  } catch (const MeshError& e) {
+    EXPECT_EQ(e.exit_code(), kExitData);
+    return e.what();
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << "not a MeshError: " << e.what();
+    return "";
+  }
+  ADD_FAILURE() << p << " loaded without error";
+  return "";
+}
+
+}  // namespace
+
+// ---- meshes -----------------------------------------------------------------------------------
+
+TEST(Mesh, ShippedMeshesLoadWithTheirFaceCounts) {
+  const fs::path dir = fs::path(TALUS_SOURCE_DIR) / "assets/meshes";
+  const std::pair<const char*, size_t> expected[] = {{"r_tibia.stl", 390}, {"r_fibula.stl", 240}, {"r_talus.stl", 194},
+                                                     {"r_foot.stl", 1955}, {"r_bofoot.stl", 1840}};
+  for (auto [name, faces] : expected) {
+    const Mesh m = load_mesh(dir / name);
+    EXPECT_EQ(m.indices.size(), 3 * faces) << name;
+    EXPECT_LT(m.positions.size(), 9 * faces) << name << ": identical vertices were not merged";
+    EXPECT_EQ(m.normals.size(), m.positions.size());
+    for (size_t i = 0; i < m.normals.size(); i += 3)
+      EXPECT_NEAR(std::hypot(m.normals[i], m.normals[i + 1], m.normals[i + 2]), 1.0, 1e-3) << name;
+  }
+  const Mesh tibia = load_mesh(dir / "r_tibia.stl");
+  EXPECT_NEAR(tibia.lo[1], -0.3940, 1e-4);  // distal end, OpenSim y
+}
+
+TEST(Mesh, BadFilesGiveMeshErrorNamingThePath) {
+  const fs::path d = out_dir();
+  const std::string good = io::read_file(fs::path(TALUS_SOURCE_DIR) / "assets/meshes/r_talus.stl");
+  struct Case {
+    std::string file, bytes, says;
+  };
+  std::string more_faces = good;
+  const uint32_t n = 194 + 10;
+  std::memcpy(more_faces.data() + 80, &n, 4);
+  std::string nan = good;
+  const float q = std::nanf("");
+  std::memcpy(nan.data() + 84 + 50 * 7 + 12 + 4, &q, 4);
+  std::string huge = good;
+  const float h = 1e6f;
+  std::memcpy(huge.data() + 84 + 12, &h, 4);
+  const Case cases[] = {
+      {"empty.stl", "", "empty mesh file"},
+      {"short.stl", good.substr(0, 60), "truncated binary STL"},
+      {"truncated.stl", good.substr(0, good.size() - 25), "truncated binary STL"},
+      {"face-count.stl", more_faces, "204 faces need"},
+      {"corrupt.stl", good + std::string(17, 'x'), "corrupt binary STL"},
+      {"ascii.stl", "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nendloop\nendfacet\nendsolid x\n" + std::string(100, ' '), "binary STL"},
+      {"nan.stl", nan, "face 7 vertex 0 has coordinate nan"},
+      {"huge.stl", huge, "face 0 vertex 0 has coordinate 1e+06"},
+      {"zero.stl", good.substr(0, 80) + std::string(4, '\0'), "0 faces"},
+  };
+  for (const auto& c : cases) {
+    const std::string path = write_bytes(d / c.file, c.bytes);
+    const std::string msg = mesh_error(path);
+    EXPECT_EQ(msg.rfind(path, 0), 0u) << msg;
+    EXPECT_NE(msg.find(c.says), std::string::npos) << msg;
+  }
+  EXPECT_NE(mesh_error(d / "missing.stl").find("does not exist"), std::string::npos);
+  EXPECT_NE(mesh_error(d).find("not a regular file"), std::string::npos);
+}
+
+TEST(Mesh, ABadMeshInThePlacementFailsTheRenderAndTheCliWithExitCode65) {
+  const fs::path d = out_dir();
+  fs::copy(fs::path(TALUS_SOURCE_DIR) / "assets/meshes", d / "meshes");
+  fs::permissions(d / "meshes", fs::perms::owner_all, fs::perm_options::add);
+  fs::permissions(d / "meshes/r_foot.stl", fs::perms::owner_write, fs::perm_options::add);
+  fs::resize_file(d / "meshes/r_foot.stl", 5000);
+  test::write_fixture(d / "run", {{"placement", (d / "meshes/placement.json").string()}, {"video", false}}, 0.2);
+  CLI::App app;
+  cli::Context ctx;
+  register_cli(app, ctx);
+  const std::string dir = (d / "run").string();
+  const char* argv[] = {"talus", "render", dir.c_str()};
+  try {
+    app.parse(3, argv);
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.exit_code(), 65);
+    EXPECT_NE(std::string(e.what()).find((d / "meshes/r_foot.stl").string() + ": truncated binary STL"), std::string::npos) << e.what();
+  }
+}
+
+// ---- settings ---------------------------------------------------------------------------------
+
+TEST(Settings, DefaultsAndUnknownKeysWithTheirPath) {
+  const RenderSettings s = parse_settings(nullptr, "e.json");
+  EXPECT_EQ(s.width, 1280);
+  EXPECT_EQ(s.height, 720);
+  EXPECT_EQ(s.msaa, 4);
+  EXPECT_EQ(s.snapshot_times_s.size(), 11u);
+  EXPECT_EQ(s.video.format, "webm");
+  EXPECT_EQ(s.video.width, 640);
+  auto err = [](const nlohmann::json& j) {
+    try {
+      validate_settings(j, "exp.json");
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(err({{"colour", 1}}).rfind("exp.json: /render/colour: unknown key", 0), 0u) << err({{"colour", 1}});
+  EXPECT_EQ(err({{"video", {{"codec", "vp9"}}}}).rfind("exp.json: /render/video/codec: unknown key", 0), 0u);
+  EXPECT_EQ(err({{"width", 0}}), "exp.json: /render/width: expected an integer in 16..8192, got 0");
+  EXPECT_EQ(err({{"msaa", 3}}), "exp.json: /render/msaa: expected 1, 2, 4 or 8, got 3");
+  EXPECT_EQ(err({{"cameras", {"sagittal", "side"}}}).rfind("exp.json: /render/cameras/1: expected one of", 0), 0u);
+  EXPECT_EQ(err({{"video", {{"format", "avi"}}}}), "exp.json: /render/video/format: expected \"webm\" or \"mp4\", got \"avi\"");
+  EXPECT_EQ(err({{"video", {{"width", 641}}}}), "exp.json: /render/video/width: expected an even number, got 641");
+  EXPECT_EQ(err({{"video", {{"slowdown", 0.5}}}}), "exp.json: /render/video/slowdown: expected a number in 1..100, got 0.5");
+  EXPECT_EQ(err({{"snapshot_times_s", {0.1, -1}}}), "exp.json: /render/snapshot_times_s/1: expected a time >= 0 s, got -1");
+  EXPECT_EQ(err({{"width", 800}, {"video", false}, {"cameras", {"frontal"}}}), "no error");
+}
+
+// ---- pose math --------------------------------------------------------------------------------
+
+TEST(Pose, EulerParametersAndFollowTransformsMatchTheAnalyticMotion) {
+  const fs::path dir = fixture_dir() / "free-motion/modified";
+  const Model model = parse_model(io::JsonDoc::load(dir / "model.json").root(), "model.json");
+  const Poses poses = Poses::load(dir / "poses.csv", model);
+  const Pose p0 = poses.at(0);
+  const ModelJoint* ankle = model.joint("ankle");
+  ASSERT_TRUE(ankle && ankle->axis_j && ankle->point_j);
+  for (double t : {0.0, 0.2345, 0.5, 0.9999}) {
+    const Pose p = poses.at(t);
+    const Mat3 R = Eigen::AngleAxisd(test::fixture_angle(t), *ankle->axis_j).toRotationMatrix();
+    const Mat3 A = euler_to_A(p.bodies[1].p);
+    EXPECT_LT((A * A.transpose() - Mat3::Identity()).norm(), 1e-12);
+    EXPECT_LT((A - R).norm(), 1e-5) << t;  // interpolated between 1 ms rows
+    // a point of the foot, a point of the talus: both turn about s_j through P
+    const Vec3 q0(0.15, 0.02, 0.03), P = *ankle->point_j;
+    for (const char* follows : {"body:main_foot", "link:ankle"}) {
+      const Mat4 G = follow_transform(follows, model, p0, p);
+      const Vec3 q = (G * q0.homogeneous()).head<3>();
+      EXPECT_LT((q - (P + R * (q0 - P))).norm(), 1e-6) << follows << " at " << t;
+    }
+    const Mat4 leg = follow_transform("body:leg", model, p0, p);
+    EXPECT_LT((leg - Mat4::Identity()).norm(), 1e-12);
+  }
+  // Gram-Schmidt frame of the link is orthonormal and right-handed
+  const Mat3 F = link_frame(p0.joints.at("ankle").sj, p0.joints.at("ankle").si);
+  EXPECT_LT((F.transpose() * F - Mat3::Identity()).norm(), 1e-12);
+  EXPECT_NEAR(F.determinant(), 1.0, 1e-12);
+}
+
+TEST(Pose, PlacementPutsTheBonesWhereTheModelSaysTheyAre) {
+  Gl& gl = osmesa();
+  const fs::path dir = fixture_dir() / "free-motion/modified";
+  const Model model = parse_model(io::JsonDoc::load(dir / "model.json").root(), "model.json");
+  const auto& pl = gl.meshes->placement;
+  auto box = [&](const std::string& name) {
+    for (size_t k = 0; k < pl.meshes.size(); ++k)
+      if (pl.meshes[k].name == name) {
+        const Mat4 T = initial_mesh_transform(pl, pl.meshes[k], model, "model.json");
+        Vec3 lo = Vec3::Constant(1e9), hi = Vec3::Constant(-1e9);
+        const auto& p = gl.meshes->meshes[k].positions;
+        for (size_t i = 0; i < p.size(); i += 3) {
+          const Vec3 g = (T * Vec4(p[i], p[i + 1], p[i + 2], 1)).head<3>();
+          lo = lo.cwiseMin(g), hi = hi.cwiseMax(g);
+        }
+        return std::pair{lo, hi};
+      }
+    throw std::runtime_error("no mesh " + name);
+  };
+  const auto [tlo, thi] = box("tibia");
+  EXPECT_NEAR(tlo.z(), 0.1080, 1e-4);  // the distal tibia at the talocrural centre
+  EXPECT_GT(thi.z(), 0.3513);          // the leg's centre of mass lies within the tibia's height
+  const auto [flo, fhi] = box("foot");
+  EXPECT_NEAR(flo.x(), -0.0072, 1e-4);  // heel
+  EXPECT_NEAR(flo.z(), 0.0, 1e-4);      // sole
+  const auto [alo, ahi] = box("talus");
+  EXPECT_LT(ahi.z(), 0.1080 + 0.002);   // talus below the tibia, reaching down to the foot
+  EXPECT_GT(ahi.z(), 0.1080 - 0.008);
+  EXPECT_LT(alo.z(), fhi.z());
+  const auto [olo, ohi] = box("toes");
+  EXPECT_NEAR(olo.z(), 0.0, 2e-3);
+  EXPECT_LT(olo.x(), 0.1831);           // the toes overlap the metatarsal heads at the MTP joint
+  EXPECT_NEAR(ohi.x(), 0.2628, 0.01);   // toe tip
+}
+
+// ---- pixels -----------------------------------------------------------------------------------
+
+TEST(Image, MatchesTheBaselines) {
+  Gl& gl = osmesa();
+  const fs::path out = out_dir(), base = TALUS_RENDER_BASELINES;
+  const bool update = std::getenv("TALUS_UPDATE_BASELINES") != nullptr;
+  for (const char* cam : {"sagittal", "oblique", "frontal", "transverse"}) {
+    const Image img = reference_frame(gl, cam);
+    const fs::path b = base / (std::string(cam) + "-t0.500.png");
+    if (update) {
+      fs::create_directories(base);
+      write_png(b, img);
+      io::write_file(base / "fingerprint.txt", fingerprint(*gl.r) + "\n");
+      continue;
+    }
+    ASSERT_TRUE(fs::exists(b)) << b << " is missing: regenerate with tests/render/update_baselines.sh";
+    expect_close(img, read_png(b), out, cam);
+  }
+  const std::string fp = io::read_file(base / "fingerprint.txt");
+  if (fp != fingerprint(*gl.r) + "\n")
+    std::printf("note: baselines were made by %s this renderer is %s\n", fp.c_str(), fingerprint(*gl.r).c_str());
+}
+
+TEST(Image, SameFrameTwiceIsIdentical) {
+  Gl& gl = osmesa();
+  const Image a = reference_frame(gl), b = reference_frame(gl);
+  ASSERT_EQ(a.rgba.size(), b.rgba.size());
+  EXPECT_TRUE(a.rgba == b.rgba);
+  EXPECT_EQ(encode_png(a), encode_png(b));  // same pixels, same bytes
+}
+
+TEST(Image, TwoProcessesAndOneThreadGiveIdenticalPixels) {
+  const fs::path out = out_dir();
+  const Image here = reference_frame(osmesa());
+  const std::string dir = fixture_dir().string();
+  run_tool("frame " + dir + " " + (out / "p1.png").string() + " osmesa 0.5");
+  run_tool("frame " + dir + " " + (out / "p2.png").string() + " osmesa 0.5");
+  const std::string one = "LP_NUM_THREADS=1 " + std::string(TALUS_RENDER_TOOL);
+  ASSERT_EQ(std::system((one + " frame " + dir + " " + (out / "p3.png").string() + " osmesa 0.5 >/dev/null").c_str()), 0);
+  const Image p1 = read_png(out / "p1.png"), p2 = read_png(out / "p2.png"), p3 = read_png(out / "p3.png");
+  EXPECT_TRUE(p1.rgba == p2.rgba);
+  EXPECT_TRUE(p1.rgba == here.rgba);
+  EXPECT_TRUE(p3.rgba == here.rgba) << "llvmpipe with one thread draws other pixels";
+}
+
+TEST(Image, OsmesaAndEglAgree) {
+  const fs::path out = out_dir();
+  const Image a = reference_frame(osmesa());
+  const std::string s = run_tool("frame " + fixture_dir().string() + " " + (out / "egl.png").string() + " egl 0.5");
+  std::printf("EGL: %s", s.c_str());
+  expect_close(read_png(out / "egl.png"), a, out, "egl-vs-osmesa");
+}
+
+TEST(Image, SnapshotIsNotBlankAndTheFootSilhouetteHoldsItsCentreOfMass) {
+  Gl& gl = osmesa();
+  const CaseScene scene(*gl.meshes, fixture_dir() / "free-motion/modified", "m");
+  const fs::path out = out_dir();
+  for (const char* cam_name : {"sagittal", "frontal", "transverse", "oblique"}) {
+    for (double t : {0.0, 0.6}) {
+      const Camera cam = named_camera(cam_name);
+      gl.r->set_target(640, 360, 4);
+      const Image shaded = gl.r->draw(scene.frame(t, cam, false, false));
+      long non_background = 0;
+      for (size_t i = 0; i < shaded.rgba.size(); i += 4)
+        if (shaded.rgba[i] < 240 || shaded.rgba[i + 1] < 240 || shaded.rgba[i + 2] < 240) ++non_background;
+      EXPECT_GT(non_background, 640 * 360 / 50) << cam_name << " t=" << t << ": blank";
+      gl.r->set_target(640, 360, 1);
+      const Image sil = gl.r->draw(scene.silhouette(t, cam, "main_foot"));
+      const Vec3 com = scene.com(t, "main_foot");
+      const Vec4 clip = projection_matrix(cam, 640.0 / 360.0) * view_matrix(cam) * com.homogeneous();
+      const int px = static_cast<int>((clip.x() / clip.w() * 0.5 + 0.5) * 640), py = static_cast<int>((0.5 - clip.y() / clip.w() * 0.5) * 360);
+      ASSERT_TRUE(px >= 0 && px < 640 && py >= 0 && py < 360) << cam_name;
+      long foot = 0;
+      for (size_t i = 0; i < sil.rgba.size(); i += 4) foot += sil.rgba[i] == 255;
+      EXPECT_GT(foot, 200) << cam_name;
+      // the foot is several bones with gaps between them (metatarsals): "contains" means the COM lies
+      // inside the silhouette's extent along its row and along its column
+      auto at = [&](int x, int y) { return sil.rgba[4 * (static_cast<size_t>(y) * 640 + static_cast<size_t>(x))] == 255; };
+      bool left = false, right = false, up = false, down = false;
+      for (int x = 0; x < 640; ++x) (x <= px ? left : right) |= at(x, py);
+      for (int y = 0; y < 360; ++y) (y <= py ? up : down) |= at(px, y);
+      const bool inside = left && right && up && down;
+      if (!inside) write_png(out / (std::string(cam_name) + "-silhouette.png"), sil);
+      EXPECT_TRUE(inside) << cam_name << " t=" << t << ": the projected foot COM (" << px << "," << py << ") is outside the foot's silhouette";
+      // and an empty corner is background
+      EXPECT_EQ(sil.rgba[0], 0);
+    }
+  }
+}
+
+// ---- render_run, videos, CLI ------------------------------------------------------------------
+
+TEST(Run, WritesFramesStripsAndAVideoThatReadsBack) {
+  const fs::path d = out_dir();
+  const nlohmann::json settings = {{"width", 320}, {"height", 180}, {"cameras", {"sagittal", "transverse"}},
+                                   {"snapshot_times_s", {0, 0.25, 0.5}},
+                                   {"video", {{"fps", 30}, {"width", 160}, {"height", 90}, {"slowdown", 2}, {"camera", "sagittal"}}}};
+  test::write_fixture(d, settings, 1.0, 0.001, {test::FixtureCase{"free-motion", "modified", 0.0417}, test::FixtureCase{"link-length", "l0.0000", 0}});
+  RenderRequest req;
+  req.studies = {"free-motion"};
+  const nlohmann::json info = render_run(d, settings, req);
+  EXPECT_EQ(info["gl"], "osmesa");
+  EXPECT_NE(info["gl_renderer"].get<std::string>().find("llvmpipe"), std::string::npos);
+  EXPECT_EQ(info["frames"], 2 * 3 + 2);
+  EXPECT_EQ(info["videos"], 1);
+  const fs::path f = d / "free-motion/modified/frames";
+  for (const char* n : {"sagittal-t0.000.png", "sagittal-t0.250.png", "sagittal-t0.500.png", "sagittal-strip.png", "transverse-strip.png"}) {
+    ASSERT_TRUE(fs::exists(f / n)) << n;
+    const Image img = read_png(f / n);
+    EXPECT_EQ(img.width, 320);
+    EXPECT_EQ(img.height, 180);
+  }
+  EXPECT_FALSE(fs::exists(d / "link-length/l0.0000/frames")) << "--study filter ignored";
+  const VideoInfo v = probe_video(d / "free-motion/modified/video.webm");
+  EXPECT_EQ(v.codec, "vp9");
+  EXPECT_EQ(v.frames, 60);  // 1 s slowed down 2x at 30 fps
+  EXPECT_EQ(v.width, 160);
+  EXPECT_EQ(v.height, 90);
+  EXPECT_NEAR(v.fps, 30.0, 1e-9);
+  EXPECT_NEAR(v.duration_s, 2.0, 0.05);
+  EXPECT_FALSE(fs::exists(d / "free-motion/modified/video.webm.part"));
+}
+
+TEST(Run, Mp4H264AndDeterministicVideoBytes) {
+  const fs::path d = out_dir();
+  const nlohmann::json settings = {{"cameras", {"oblique"}}, {"snapshot_times_s", nlohmann::json::array()}, {"strip", false},
+                                   {"video", {{"format", "mp4"}, {"width", 160}, {"height", 90}}}};
+  test::write_fixture(d, settings, 0.5);
+  render_run(d, settings, RenderRequest{});
+  const fs::path mp4 = d / "free-motion/modified/video.mp4";
+  const VideoInfo v = probe_video(mp4);
+  EXPECT_EQ(v.codec, "h264");
+  EXPECT_EQ(v.frames, 15);
+  EXPECT_NEAR(v.duration_s, 0.5, 0.05);
+  const std::string first = io::sha256_file(mp4);
+  render_run(d, settings, RenderRequest{});
+  EXPECT_EQ(io::sha256_file(mp4), first);
+  const nlohmann::json webm = {{"cameras", {"oblique"}}, {"snapshot_times_s", nlohmann::json::array()}, {"strip", false},
+                               {"video", {{"width", 160}, {"height", 90}}}};
+  render_run(d, webm, RenderRequest{});
+  const std::string w1 = io::sha256_file(d / "free-motion/modified/video.webm");
+  render_run(d, webm, RenderRequest{});
+  EXPECT_EQ(io::sha256_file(d / "free-motion/modified/video.webm"), w1);
+}
+
+TEST(Cli, RenderSubcommandRendersInPlaceAndRecordsTheRenderer) {
+  const fs::path d = out_dir();
+  test::write_fixture(d, {{"width", 320}, {"height", 180}, {"cameras", {"sagittal", "oblique"}}, {"video", false}}, 0.3);
+  CLI::App app;
+  cli::Context ctx;
+  ctx.exit_code = -1;
+  register_cli(app, ctx);
+  const std::string dir = d.string();
+  const char* argv[] = {"talus", "render", dir.c_str(), "--camera", "frontal", "--times", "0.1", "0.2", "--no-video"};
+  app.parse(9, argv);
+  EXPECT_EQ(ctx.exit_code, 0);
+  EXPECT_TRUE(fs::exists(d / "free-motion/modified/frames/frontal-t0.100.png"));
+  EXPECT_TRUE(fs::exists(d / "free-motion/modified/frames/frontal-t0.200.png"));
+  EXPECT_TRUE(fs::exists(d / "free-motion/modified/frames/frontal-strip.png"));
+  EXPECT_FALSE(fs::exists(d / "free-motion/modified/frames/sagittal-t0.100.png"));
+  const nlohmann::json m = io::JsonDoc::load(d / "manifest.json").root();
+  EXPECT_EQ(m["render"]["gl"], "osmesa");
+  EXPECT_EQ(m["render"]["frames"], 3);
+  EXPECT_EQ(m["render"]["gl_version"].get<std::string>().rfind("4.5", 0), 0u);
+  bool listed = false;
+  for (const auto& f : m["files"]) listed |= f["path"] == "free-motion/modified/frames/frontal-strip.png";
+  EXPECT_TRUE(listed) << "the new frames are not in the manifest's file list";
+
+  CLI::App app2;
+  register_cli(app2, ctx);
+  const char* bad[] = {"talus", "render", dir.c_str(), "--camera", "side"};
+  try {
+    app2.parse(5, bad);
+    FAIL() << "unknown camera accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("side"), std::string::npos);
+  }
+}
