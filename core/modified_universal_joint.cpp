@@ -18,7 +18,7 @@ void ModifiedUniversalJoint::phi(const State& s, Eigen::Ref<Eigen::VectorXd> out
   const BodyState &bi = s[g_.i], &bj = s[g_.j];
   const Vec3 d = bj.point(g_.sPj) - bi.point(g_.sPi);
   const Vec3 si = bi.A * g_.si, sj = bj.A * g_.sj;
-  out(0) = d.dot(d) - l_ * l_;   // Eq. 25, rows as corrected in SPEC §3
+  out(0) = (d.dot(d) - l_ * l_) / (2.0 * l_);   // Eq. 25 (row 1 scaled by 1/2l), rows as corrected in SPEC §3
   out(1) = si.dot(sj) - c_ij_;
   out(2) = si.dot(d) - c_id_;
   out(3) = sj.dot(d) - c_jd_;
@@ -33,7 +33,7 @@ void ModifiedUniversalJoint::jacobian(const State& s, Eigen::Ref<Eigen::MatrixXd
   // D_d = [-I, s̃_i^P, I, -s̃_j^P] so that ḋ = D_d v
   Eigen::Matrix<double, 3, Eigen::Dynamic> Dd = Eigen::Matrix<double, 3, Eigen::Dynamic>::Zero(3, out.cols());
   point_jacobian(g_.i, sPi, g_.j, sPj, Dd);
-  out.row(0) += 2.0 * d.transpose() * Dd;                               // row 1: 2dᵀ D_d
+  out.row(0) += (d.transpose() / l_) * Dd;                              // row 1: 2dᵀ D_d / 2l
   dot_jacobian(g_.i, si, g_.j, sj, out, 1);                         // row 2
   out.row(2) += si.a.transpose() * Dd;                                  // row 3: s_iᵀ D_d - dᵀ s̃_i ω_i
   out.block<1, 3>(2, col_w(g_.i)) += si.a.cross(d).transpose();
@@ -48,7 +48,7 @@ void ModifiedUniversalJoint::gamma(const State& s, Eigen::Ref<Eigen::VectorXd> o
   const Vec3 d = bj.r + sPj.a - bi.r - sPi.a;
   const Vec3 dd = bj.rd + sPj.ad - bi.rd - sPi.ad;
   const Vec3 gd = point_gamma(bi, sPi, bj, sPj);  // ω̃_i ṡ_i^P - ω̃_j ṡ_j^P, the bias of d̈
-  out(0) = 2.0 * d.dot(gd) - 2.0 * dd.dot(dd);                                      // Eq. 32 row 1
+  out(0) = (d.dot(gd) - dd.dot(dd)) / l_;                                          // Eq. 32 row 1, / 2l
   out(1) = dot_gamma(bi, si, bj, sj);                                               // row 2
   out(2) = -d.dot(bi.w.cross(si.ad)) - 2.0 * dd.dot(si.ad) + si.a.dot(gd);          // row 3 (fixed)
   out(3) = -d.dot(bj.w.cross(sj.ad)) - 2.0 * dd.dot(sj.ad) + sj.a.dot(gd);          // row 4 (fixed)

@@ -2,6 +2,9 @@
 // of length l joins P_j on body j (talocrural) to P_i on body i (talocalcaneal); s_j and s_i
 // keep their angle and their angles to the link vector d = r_j + s_j^P - r_i - s_i^P.
 //   Φ = { dᵀd - l² ; s_i·s_j - s_i0·s_j0 ; s_i·d - s_i0·d0 ; s_j·d - s_j0·d0 }   (4 equations)
+// Row 1 is used divided by 2l, (dᵀd - l²)/2l: the same equation, with a gradient of unit size at
+// any l, so the constraint matrix stays well conditioned as l → 0 (unscaled, its gradient 2dᵀ
+// shrinks with l and a 10-µm link is refused as near singular).
 // With l = 0 the link vanishes and these rows degenerate (d = 0 makes rows 1, 3, 4 vanish with
 // their gradients), so the joint switches to the classical equations of UniversalJoint.
 #pragma once

@@ -55,33 +55,49 @@ void System::applied_forces(const State& s, Eigen::VectorXd& g) const {
 SolveStatus System::accelerations(const State& s, Eigen::VectorXd& vdot, Eigen::VectorXd& lambda) {
   assemble(s, phi_, D_, gamma_);
   applied_forces(s, g_);
-  // M⁻¹ applied block by block: (1/m) I and J⁻¹ = A J'⁻¹ Aᵀ
-  auto apply_minv = [&](const Eigen::Ref<const Eigen::MatrixXd>& x, Eigen::Ref<Eigen::MatrixXd> y) {
-    for (int k = 0; k < nb(); ++k) {
-      const Body& b = bodies_[static_cast<size_t>(k)];
-      const Mat3& A = s[k].A;
-      y.middleRows<3>(6 * k) = x.middleRows<3>(6 * k) / b.mass;
-      y.middleRows<3>(6 * k + 3) = A * (b.inertia.cwiseInverse().asDiagonal() * (A.transpose() * x.middleRows<3>(6 * k + 3)));
-    }
-  };
-  Eigen::VectorXd v(nv());
+  const int n = nv();
+  v_.resize(n);
   for (int k = 0; k < nb(); ++k) {
-    v.segment<3>(6 * k) = s[k].rd;
-    v.segment<3>(6 * k + 3) = s[k].w;
+    v_.segment<3>(6 * k) = s[k].rd;
+    v_.segment<3>(6 * k + 3) = s[k].w;
+  }
+  // M⁻¹ block by block: (1/m) I and J⁻¹ = A J'⁻¹ Aᵀ, applied to g and to Dᵀ
+  minv_g_.resize(n);
+  minv_Dt_.resize(n, nc_);
+  for (int k = 0; k < nb(); ++k) {
+    const Body& b = bodies_[static_cast<size_t>(k)];
+    const Mat3& A = s[k].A;
+    const Mat3 Jinv = A * b.inertia.cwiseInverse().asDiagonal() * A.transpose();
+    minv_g_.segment<3>(6 * k) = g_.segment<3>(6 * k) / b.mass;
+    minv_g_.segment<3>(6 * k + 3) = Jinv * g_.segment<3>(6 * k + 3);
+    minv_Dt_.middleRows<3>(6 * k) = D_.middleCols<3>(6 * k).transpose() / b.mass;
+    minv_Dt_.middleRows<3>(6 * k + 3).noalias() = Jinv * D_.middleCols<3>(6 * k + 3).transpose();
   }
   // right-hand side of the acceleration equations with Baumgarte stabilization
-  rhs_ = gamma_ - 2.0 * alpha_ * (D_ * v) - beta_ * beta_ * phi_;
-  minv_g_.resize(nv());
-  apply_minv(g_, minv_g_);
-  minv_Dt_.resize(nv(), nc_);
-  apply_minv(D_.transpose(), minv_Dt_);
-  S_.noalias() = D_ * minv_Dt_;
+  rhs_.resize(nc_);
+  rhs_.noalias() = D_ * minv_g_;
+  rhs_ -= gamma_;
+  rhs_.noalias() += 2.0 * alpha_ * (D_ * v_);
+  rhs_ += beta_ * beta_ * phi_;
+  // Schur complement S = D M⁻¹ Dᵀ (small: a coefficient-wise product beats a blocked GEMM here)
+  S_.resize(nc_, nc_);
+  S_.noalias() = D_.lazyProduct(minv_Dt_);
   llt_.compute(S_);
-  last_rcond_ = llt_.info() == Eigen::Success ? llt_.rcond() : 0.0;
+  // conditioning indicator: (min/max of the Cholesky diagonal)², the ratio of the extreme pivots of
+  // S; cheaper than LLT::rcond()'s iterative estimate and enough to refuse a near-singular system
+  if (llt_.info() != Eigen::Success) {
+    last_rcond_ = 0.0;
+    return SolveStatus::kSingular;
+  }
+  const auto Ld = llt_.matrixLLT().diagonal();
+  const double ratio = Ld.minCoeff() / Ld.maxCoeff();
+  last_rcond_ = ratio * ratio;
   if (!(last_rcond_ > rcond_min_)) return SolveStatus::kSingular;
-  // S λ = D M⁻¹ g - rhs, then v̇ = M⁻¹ (g - Dᵀ λ)
-  lambda = llt_.solve(D_ * minv_g_ - rhs_);
-  vdot = minv_g_ - minv_Dt_ * lambda;
+  // S λ = D M⁻¹ g - (γ - 2αΦ̇ - β²Φ), then v̇ = M⁻¹ (g - Dᵀ λ)
+  lambda = rhs_;
+  llt_.solveInPlace(lambda);
+  vdot = minv_g_;
+  vdot.noalias() -= minv_Dt_ * lambda;
   return SolveStatus::kOk;
 }
 

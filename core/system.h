@@ -2,7 +2,7 @@
 // The System hands each constraint its rows, assembles M, D, γ and g, and solves Eq. (1):
 //   [M Dᵀ; D 0] (v̇, λ) = (g, γ - 2αΦ̇ - β²Φ)
 // M is block diagonal (m_k I, J_k = A_k J'_k A_kᵀ), so the solve goes through the Schur complement
-// S = D M⁻¹ Dᵀ, factorized by Cholesky with a reciprocal-condition estimate: a near-singular
+// S = D M⁻¹ Dᵀ, factorized by Cholesky with a pivot-ratio condition indicator: a near-singular
 // constraint set is reported (SolveStatus), never answered with garbage.
 #pragma once
 #include <memory>
@@ -49,6 +49,7 @@ class System {
   // Eq. (1): v̇ (nv) and λ (nc); the reciprocal condition of S is stored in last_rcond()
   SolveStatus accelerations(const State& s, Eigen::VectorXd& vdot, Eigen::VectorXd& lambda);
   double last_rcond() const { return last_rcond_; }
+  const Eigen::VectorXd& last_phi() const { return phi_; }  // Φ of the last accelerations() call
 
   // q̇ (7 nb) from v: ṙ and the Euler-parameter rates, with the norm stabilization
   void coordinate_rates(const double* q, const double* v, double* qdot) const;
@@ -63,10 +64,10 @@ class System {
   std::vector<std::unique_ptr<ForceElement>> forces_;
   std::vector<int> rows_;  // first row of each constraint
   int nc_ = 0;
-  double alpha_ = 5.0, beta_ = 5.0, k_euler_ = 10.0, rcond_min_ = 1e-13;
+  double alpha_ = 5.0, beta_ = 5.0, k_euler_ = 100.0, rcond_min_ = 1e-13;
   double last_rcond_ = 1.0;
   // scratch (one System per case; not shared between threads)
-  Eigen::VectorXd phi_, gamma_, g_, rhs_, minv_g_;
+  Eigen::VectorXd phi_, gamma_, g_, rhs_, minv_g_, v_;
   Eigen::MatrixXd D_, minv_Dt_, S_;
   Eigen::LLT<Eigen::MatrixXd> llt_;
 };

@@ -17,7 +17,7 @@ struct CaseSpec {
   double report_step_s = 1e-3;
   core::SolverSettings solver;
   double baumgarte_alpha = 5.0, baumgarte_beta = 5.0;
-  double euler_stabilization = 10.0;  // 1/s
+  double euler_stabilization = 100.0;  // 1/s
   json model;                         // the model object after this case's overrides
   std::string dir() const { return study + "/" + id; }
 };

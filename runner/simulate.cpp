@@ -13,9 +13,10 @@ namespace {
 
 constexpr double kRad = 180.0 / std::numbers::pi;
 
+// shortest representation that reads back to the same double (exact and deterministic)
 void put(std::string& out, double v) {
   char buf[32];
-  auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::scientific, 12);
+  auto r = std::to_chars(buf, buf + sizeof buf, v);
   out.append(buf, r.ptr);
 }
 
@@ -53,17 +54,14 @@ CaseResult run_case(const CaseSpec& spec, const io::JsonDoc& model_doc, bool out
     const int nq = sys.nq(), n = integ.size(), ob = model->observe;
     const auto& cols = timeseries_columns();
     std::vector<double> ydot(static_cast<size_t>(n));
-    Eigen::VectorXd phi, gamma;
-    Eigen::MatrixXd D;
     core::State s;
     double e0_total = 0.0, e0_mech = 0.0;
 
     // one output row at the integrator's current state
     auto row = [&](double t, const double* y, bool first) {
-      integ.rhs(t, y, ydot.data());
+      integ.rhs(t, y, ydot.data());  // accelerations, and Φ as a by-product
       core::make_state(sys.nb(), y, y + nq, t, s);
-      sys.assemble(s, phi, D, gamma);
-      const double cn = phi.size() ? phi.norm() : 0.0;
+      const double cn = sys.last_phi().size() ? sys.last_phi().norm() : 0.0;
       const double kin = sys.kinetic_energy(s);
       const double pot = model->gravity ? model->gravity->potential_energy(s) : 0.0;
       const double stored = model->cone ? model->cone->potential_energy(s) : 0.0;

@@ -1,0 +1,63 @@
+// Speed of the numerics: for every case of an experiment file (default experiments/paper.json),
+// the median over repetitions of wall and CPU time per case (outputs at the file's reporting step,
+// and integration alone), CVODE's counters, and the cost of one right-hand-side evaluation.
+//   build/bench/sim_bench [EXPERIMENT] [REPETITIONS]
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <ctime>
+#include <vector>
+
+#include "core/cvode_integrator.h"
+#include "runner/experiment.h"
+#include "runner/model.h"
+#include "runner/simulate.h"
+
+namespace {
+double cpu_now() {
+  timespec ts;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  const char* file = argc > 1 && argv[1][0] ? argv[1] : TALUS_SOURCE_DIR "/experiments/paper.json";
+  const int reps = argc > 2 ? std::atoi(argv[2]) : 5;
+  const auto ex = talus::runner::load_experiment(file);
+  std::printf("%-34s %9s %9s %9s %9s %8s %8s %7s %10s\n", "case", "wall_s", "cpu_s", "cpu_int_s", "nfe", "nfe_ls",
+              "steps", "nje", "rhs_us");
+  double total_cpu = 0.0;
+  for (const auto* c : ex.all_cases()) {
+    std::vector<double> wall, cpu, cpu_int;
+    talus::runner::CaseResult r;
+    for (int k = 0; k < reps; ++k) {
+      const auto w0 = std::chrono::steady_clock::now();
+      const double c0 = cpu_now();
+      r = talus::runner::run_case(*c, ex.model_doc, true, c->horizon_s);
+      cpu.push_back(cpu_now() - c0);
+      wall.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count());
+      const double c1 = cpu_now();
+      talus::runner::run_case(*c, ex.model_doc, false, c->horizon_s);
+      cpu_int.push_back(cpu_now() - c1);
+    }
+    // one RHS evaluation at the initial state, timed over many calls
+    talus::runner::Errors errors;
+    auto model = talus::runner::build_model(ex.model_doc, c->model, errors);
+    talus::core::CvodeIntegrator integ(*model->system, c->solver);
+    std::vector<double> ydot(static_cast<size_t>(integ.size()));
+    const int n = 20000;
+    const double c2 = cpu_now();
+    for (int i = 0; i < n; ++i) integ.rhs(0.0, integ.y(), ydot.data());
+    const double rhs_us = (cpu_now() - c2) / n * 1e6;
+    total_cpu += median(cpu);
+    std::printf("%-34s %9.4f %9.4f %9.4f %9ld %8ld %8ld %7ld %10.2f\n", c->dir().c_str(), median(wall), median(cpu),
+                median(cpu_int), r.counters.nfe, r.counters.nfe_ls, r.counters.nsteps, r.counters.nje, rhs_us);
+  }
+  std::printf("total CPU of all cases (median per case, summed): %.3f s\n", total_cpu);
+  return 0;
+}
