@@ -22,12 +22,13 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 build=${TALUS_FUZZ_BUILD:-$root/build-fuzz}
 source_dir=${TALUS_FUZZ_SOURCE:-$root}
 jobs=${JOBS:-2}
+mkdir -p "$build"
 flags="-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g"
 
 cmake -S "$source_dir" -B "$build" -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
   -DCMAKE_BUILD_TYPE=Release -DTALUS_FUZZ=ON -DTALUS_BUILD_TESTS=OFF \
-  -DCMAKE_C_FLAGS="$flags" -DCMAKE_CXX_FLAGS="$flags" >"$build.configure.log" 2>&1 ||
-  { cat "$build.configure.log" >&2; echo "fuzz: configure failed" >&2; exit 1; }
+  -DCMAKE_C_FLAGS="$flags" -DCMAKE_CXX_FLAGS="$flags" >"$build/configure.log" 2>&1 ||
+  { cat "$build/configure.log" >&2; echo "fuzz: configure failed" >&2; exit 1; }
 
 # every target called fuzz_* (Makefile generators list "... NAME", Ninja "NAME: phony")
 mapfile -t targets < <(cmake --build "$build" --target help |
