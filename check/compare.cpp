@@ -439,18 +439,27 @@ struct Checker {
       } else {
         cr.status = "pass";
         const ColumnReport* wc = nullptr;
+        int ncols = 0, nimages = 0;
         for (const auto& c : result.columns)
-          if (c.case_id == id && (!wc || c.ratio > wc->ratio)) wc = &c;
+          if (c.case_id == id) {
+            ++ncols;
+            if (!wc || c.ratio > wc->ratio) wc = &c;
+          }
         const ImageReport* wi = nullptr;
         for (const auto& im : result.images)
-          if (im.case_id == id && (!wi || im.bad > wi->bad)) wi = &im;
+          if (im.case_id == id) {
+            ++nimages;
+            if (!wi || im.bad > wi->bad) wi = &im;
+          }
         if (wc && wc->ratio > 0)
           cr.worst = "closest column " + wc->column + ": |a-b| " + shortnum(wc->abs_diff) + " at t=" + shortnum(wc->time) +
                      " (" + shortnum(wc->ratio) + " of allowed)";
-        else if (wc)
-          cr.worst = "time series identical";
         if (wi && wi->bad > 0)
-          cr.worst += std::string(cr.worst.empty() ? "" : "; ") + "worst image " + wi->file + ": " + std::to_string(wi->bad) + " bad pixels";
+          cr.worst += std::string(cr.worst.empty() ? "" : "; ") + "worst image " + wi->file +
+                      (wi->frame >= 0 ? " frame " + std::to_string(wi->frame) : std::string()) + ": " +
+                      std::to_string(wi->bad) + " bad pixels";
+        if (cr.worst.empty() && (ncols || nimages))
+          cr.worst = "identical (" + std::to_string(ncols) + " columns, " + std::to_string(nimages) + " images)";
         if (id.empty() && cr.worst.empty()) cr.worst = "counters and cost within ±" + pct(settings.counter_warn);
         if (cr.worst.empty()) cr.worst = "nothing to compare";
       }
