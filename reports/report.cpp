@@ -178,6 +178,7 @@ mu::data cases_data(const RunData& run, int& n_ok, int& n_failed) {
   for (const CaseData& c : run.cases) {
     mu::data r;
     r.set("id", c.id());
+    if (!str(c.entry, "label").empty()) r.set("label", str(c.entry, "label"));
     r.set("status", c.status);
     bool failed = c.status != "ok";
     r.set("status_class", c.status == "ok" ? "ok" : failed ? "failed" : "other");
@@ -455,7 +456,11 @@ void provenance_data(const RunData& run, mu::data& root) {
   }
   root.set("render", render);
   root.set("experiment_text", run.experiment_text.empty() ? std::string("(experiment.json is missing)") : run.experiment_text);
-  root.set("manifest_text", run.manifest.dump(2));
+  // without its "files" list: that list is written when the run folder is committed and holds this
+  // report's own hash, so showing it would make the report differ between `talus run` and a rebuild
+  json shown = run.manifest;
+  if (shown.is_object()) shown.erase("files");
+  root.set("manifest_text", shown.dump(2));
   root.set("notes", strings(run.notes));
   root.set("has_notes", !run.notes.empty());
 }

@@ -12,6 +12,8 @@
 #include <regex>
 #include <set>
 
+#include <nlohmann/json.hpp>
+
 #include "io/errors.h"
 #include "reports/report.h"
 #include "tests/reports/fixture.h"
@@ -289,6 +291,25 @@ TEST(ReportDeterminism, RebuildingGivesByteIdenticalHtmlSvgAndCsv) {
     EXPECT_TRUE(again[k] == v) << k << " changed on rebuild";
     EXPECT_TRUE(other[k] == v) << k << " depends on the folder's path";
   }
+}
+
+TEST(ReportDeterminism, TheManifestsFileListDoesNotChangeTheReport) {
+  // `talus run` writes the report before the commit adds "files" (with index.html's hash) to the
+  // manifest; a later `talus report` must give the same bytes, or `talus verify` would fail
+  fs::path dir = scratch("report-files");
+  FixtureOptions opt;
+  opt.render = false;
+  write_fixture(dir, opt);
+  talus::reports::write_report(dir);
+  std::string before = slurp(dir / "index.html");
+  auto man = nlohmann::json::parse(slurp(dir / "manifest.json"));
+  man["files"] = nlohmann::json::array({{{"path", "index.html"}, {"size", before.size()}, {"sha256", "00ff"}}});
+  {
+    std::ofstream f(dir / "manifest.json");
+    f << man.dump(2) << "\n";
+  }
+  talus::reports::write_report(dir);
+  EXPECT_TRUE(slurp(dir / "index.html") == before);
 }
 
 TEST(ReportErrors, MissingManifestNamesThePath) {
