@@ -11,9 +11,14 @@
 #include "render/render.h"
 #include "render/settings.h"
 #include "render/video.h"
+#include "render/worker.h"
 
 namespace talus::render {
 namespace {
+
+using fs_path = std::filesystem::path;
+// zlib level 3: about half the time of the default 6 for ~10 % larger files (same pixels)
+constexpr int kPngCompression = 3;
 
 bool selected(const std::vector<std::string>& filter, const std::string& v) {
   return filter.empty() || std::find(filter.begin(), filter.end(), v) != filter.end();
@@ -41,6 +46,11 @@ nlohmann::json render_run(const std::filesystem::path& run_dir, const nlohmann::
   const std::vector<std::string>& cameras = request.cameras.empty() ? s.cameras : request.cameras;
   const std::vector<double>& times = request.times.empty() ? s.snapshot_times_s : request.times;
   int frames = 0, videos = 0;
+  Worker worker;  // PNG and video encoding overlap the drawing of the next frame
+  auto save = [&](fs_path path, Image img) {
+    worker.push([path = std::move(path), img = std::move(img)] { write_png(path, img, kPngCompression); });
+    ++frames;
+  };
   for (size_t i = 0; i < manifest["cases"].size(); ++i) {
     const auto& c = manifest["cases"][i];
     const std::string w = manifest_file.string() + ": /cases/" + std::to_string(i);
@@ -67,12 +77,10 @@ nlohmann::json render_run(const std::filesystem::path& run_dir, const nlohmann::
     for (const auto& cam_name : cameras) {
       const Camera cam = named_camera(cam_name);
       for (double t : in_range) {
-        write_png(frames_dir / (cam_name + "-" + time_name(t) + ".png"), renderer.draw(scene.frame(t, cam, s.overlay, s.trail)));
-        ++frames;
+        save(frames_dir / (cam_name + "-" + time_name(t) + ".png"), renderer.draw(scene.frame(t, cam, s.overlay, s.trail)));
       }
       if (s.strip && !in_range.empty()) {
-        write_png(frames_dir / (cam_name + "-strip.png"), renderer.draw(scene.strip(in_range, cam, s.overlay, s.trail)));
-        ++frames;
+        save(frames_dir / (cam_name + "-strip.png"), renderer.draw(scene.strip(in_range, cam, s.overlay, s.trail)));
       }
     }
     if (s.video.enabled && request.video) {
@@ -80,16 +88,18 @@ nlohmann::json render_run(const std::filesystem::path& run_dir, const nlohmann::
       const double span = scene.poses().t_end() - scene.poses().t_begin();
       const int n = std::max(1, static_cast<int>(std::lround(span * v.slowdown * v.fps)));
       renderer.set_target(v.width, v.height, s.msaa);
-      VideoWriter writer(dir / ("video." + v.format), v.format, v.width, v.height, v.fps);
+      auto writer = std::make_shared<VideoWriter>(dir / ("video." + v.format), v.format, v.width, v.height, v.fps);
       const Camera cam = named_camera(v.camera);
       for (int k = 0; k < n; ++k) {
         const double t = scene.poses().t_begin() + k / (v.fps * v.slowdown);  // poses interpolated at frame times
-        writer.add(renderer.draw(scene.frame(t, cam, s.overlay, s.trail)));
+        worker.push([writer, img = renderer.draw(scene.frame(t, cam, s.overlay, s.trail))] { writer->add(img); });
       }
-      writer.finish();
+      worker.push([writer] { writer->finish(); });
+      worker.finish();
       ++videos;
     }
   }
+  worker.finish();
   return {{"gl", ctx->kind()}, {"gl_vendor", renderer.vendor()}, {"gl_renderer", renderer.renderer()},
           {"gl_version", renderer.version()}, {"frames", frames}, {"videos", videos}};
 }

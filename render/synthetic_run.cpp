@@ -1,4 +1,4 @@
-#include "tests/render/fixture.h"
+#include "render/synthetic_run.h"
 
 #include <cmath>
 #include <cstdio>
@@ -6,7 +6,7 @@
 
 #include <Eigen/Dense>
 
-namespace talus::render::test {
+namespace talus::render::synthetic {
 namespace {
 
 using V3 = Eigen::Vector3d;
@@ -101,4 +101,4 @@ void write_fixture(const std::filesystem::path& dir, const nlohmann::json& rende
   write(dir / "manifest.json", manifest.dump(2));
 }
 
-}  // namespace talus::render::test
+}  // namespace talus::render::synthetic

@@ -1,13 +1,14 @@
-// A run folder written by hand for the renderer's tests: the paper's foot model (SPEC §2) in an
+// A synthetic run folder for the renderer's tests, bench and demos (no physics: written by hand):
 // analytic motion, the foot and toes turning about the talocrural axis s_j through P by
 // theta(t) = 0.6 sin(pi t / 2) + 0.2 t (rad), the leg fixed. Follows docs/LAYOUT.md.
 #pragma once
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
-namespace talus::render::test {
+namespace talus::render::synthetic {
 
 struct FixtureCase {
   std::string study = "free-motion", name = "modified";
@@ -20,4 +21,4 @@ void write_fixture(const std::filesystem::path& dir, const nlohmann::json& rende
 
 double fixture_angle(double t);
 
-}  // namespace talus::render::test
+}  // namespace talus::render::synthetic

@@ -1,18 +1,12 @@
 # tests of the renderer (issue 4)
-add_library(talus_render_fixture STATIC fixture.cpp)
-target_link_libraries(talus_render_fixture PUBLIC talus_render)
-
 add_executable(render_tool render_tool.cpp)
-target_link_libraries(render_tool PRIVATE talus_render_fixture)
+target_link_libraries(render_tool PRIVATE talus_render)
 set_target_properties(render_tool PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 
-if(TARGET GTest::gtest_main)
-  pkg_check_modules(TALUS_RENDER_TEST_AV REQUIRED IMPORTED_TARGET libavformat)
-  add_executable(render_test render_test.cpp)
-  target_link_libraries(render_test PRIVATE talus_render_fixture GTest::gtest_main)
-  target_compile_definitions(render_test PRIVATE
-    TALUS_RENDER_TOOL="$<TARGET_FILE:render_tool>"
-    TALUS_RENDER_BASELINES="${CMAKE_CURRENT_SOURCE_DIR}/baselines")
-  add_dependencies(render_test render_tool)
-  gtest_discover_tests(render_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
-endif()
+add_executable(render_test render_test.cpp)
+target_link_libraries(render_test PRIVATE talus_render GTest::gtest_main)
+target_compile_definitions(render_test PRIVATE
+  TALUS_RENDER_TOOL="$<TARGET_FILE:render_tool>"
+  TALUS_RENDER_BASELINES="${CMAKE_CURRENT_SOURCE_DIR}/baselines")
+add_dependencies(render_test render_tool)
+gtest_discover_tests(render_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

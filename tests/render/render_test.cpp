@@ -17,7 +17,7 @@
 #include "render/render.h"
 #include "render/settings.h"
 #include "render/video.h"
-#include "tests/render/fixture.h"
+#include "render/synthetic_run.h"
 
 namespace fs = std::filesystem;
 using namespace talus;
@@ -38,8 +38,8 @@ const fs::path& fixture_dir() {
   static const fs::path d = [] {
     fs::path p = fs::current_path() / "render_test_output" / "fixture";
     fs::remove_all(p);
-    test::write_fixture(p, nlohmann::json::object(), 1.0, 0.001,
-                        {test::FixtureCase{"free-motion", "modified", 0.0417}, test::FixtureCase{"free-motion", "classical", 0.0}});
+    synthetic::write_fixture(p, nlohmann::json::object(), 1.0, 0.001,
+                        {synthetic::FixtureCase{"free-motion", "modified", 0.0417}, synthetic::FixtureCase{"free-motion", "classical", 0.0}});
     return p;
   }();
   return d;
@@ -203,7 +203,7 @@ TEST(Mesh, ABadMeshInThePlacementFailsTheRenderAndTheCliWithExitCode65) {
   fs::permissions(d / "meshes", fs::perms::owner_all, fs::perm_options::add);
   fs::permissions(d / "meshes/r_foot.stl", fs::perms::owner_write, fs::perm_options::add);
   fs::resize_file(d / "meshes/r_foot.stl", 5000);
-  test::write_fixture(d / "run", {{"placement", (d / "meshes/placement.json").string()}, {"video", false}}, 0.2);
+  synthetic::write_fixture(d / "run", {{"placement", (d / "meshes/placement.json").string()}, {"video", false}}, 0.2);
   CLI::App app;
   cli::Context ctx;
   register_cli(app, ctx);
@@ -259,7 +259,7 @@ TEST(Pose, EulerParametersAndFollowTransformsMatchTheAnalyticMotion) {
   ASSERT_TRUE(ankle && ankle->axis_j && ankle->point_j);
   for (double t : {0.0, 0.2345, 0.5, 0.9999}) {
     const Pose p = poses.at(t);
-    const Mat3 R = Eigen::AngleAxisd(test::fixture_angle(t), *ankle->axis_j).toRotationMatrix();
+    const Mat3 R = Eigen::AngleAxisd(synthetic::fixture_angle(t), *ankle->axis_j).toRotationMatrix();
     const Mat3 A = euler_to_A(p.bodies[1].p);
     EXPECT_LT((A * A.transpose() - Mat3::Identity()).norm(), 1e-12);
     EXPECT_LT((A - R).norm(), 1e-5) << t;  // interpolated between 1 ms rows
@@ -411,7 +411,7 @@ TEST(Run, WritesFramesStripsAndAVideoThatReadsBack) {
   const nlohmann::json settings = {{"width", 320}, {"height", 180}, {"cameras", {"sagittal", "transverse"}},
                                    {"snapshot_times_s", {0, 0.25, 0.5}},
                                    {"video", {{"fps", 30}, {"width", 160}, {"height", 90}, {"slowdown", 2}, {"camera", "sagittal"}}}};
-  test::write_fixture(d, settings, 1.0, 0.001, {test::FixtureCase{"free-motion", "modified", 0.0417}, test::FixtureCase{"link-length", "l0.0000", 0}});
+  synthetic::write_fixture(d, settings, 1.0, 0.001, {synthetic::FixtureCase{"free-motion", "modified", 0.0417}, synthetic::FixtureCase{"link-length", "l0.0000", 0}});
   RenderRequest req;
   req.studies = {"free-motion"};
   const nlohmann::json info = render_run(d, settings, req);
@@ -441,7 +441,7 @@ TEST(Run, Mp4H264AndDeterministicVideoBytes) {
   const fs::path d = out_dir();
   const nlohmann::json settings = {{"cameras", {"oblique"}}, {"snapshot_times_s", nlohmann::json::array()}, {"strip", false},
                                    {"video", {{"format", "mp4"}, {"width", 160}, {"height", 90}}}};
-  test::write_fixture(d, settings, 0.5);
+  synthetic::write_fixture(d, settings, 0.5);
   render_run(d, settings, RenderRequest{});
   const fs::path mp4 = d / "free-motion/modified/video.mp4";
   const VideoInfo v = probe_video(mp4);
@@ -461,7 +461,7 @@ TEST(Run, Mp4H264AndDeterministicVideoBytes) {
 
 TEST(Cli, RenderSubcommandRendersInPlaceAndRecordsTheRenderer) {
   const fs::path d = out_dir();
-  test::write_fixture(d, {{"width", 320}, {"height", 180}, {"cameras", {"sagittal", "oblique"}}, {"video", false}}, 0.3);
+  synthetic::write_fixture(d, {{"width", 320}, {"height", 180}, {"cameras", {"sagittal", "oblique"}}, {"video", false}}, 0.3);
   CLI::App app;
   cli::Context ctx;
   ctx.exit_code = -1;

@@ -11,7 +11,7 @@
 #include "render/png_io.h"
 #include "render/render.h"
 #include "render/settings.h"
-#include "tests/render/fixture.h"
+#include "render/synthetic_run.h"
 
 int main(int argc, char** argv) {
   using namespace talus::render;
@@ -19,7 +19,7 @@ int main(int argc, char** argv) {
     const std::string cmd = argc > 1 ? argv[1] : "";
     if (cmd == "fixture" && argc >= 3) {
       const nlohmann::json settings = argc > 3 ? nlohmann::json::parse(argv[3]) : nlohmann::json::object();
-      test::write_fixture(argv[2], settings, argc > 4 ? std::atof(argv[4]) : 1.0);
+      synthetic::write_fixture(argv[2], settings, argc > 4 ? std::atof(argv[4]) : 1.0);
       const auto info = render_run(argv[2], settings, RenderRequest{});
       std::printf("%s\n", info.dump().c_str());
       return 0;
