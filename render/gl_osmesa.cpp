@@ -1,5 +1,8 @@
 // OSMesa back end (Mesa 22.3 llvmpipe). The only file of talus that includes GL/osmesa.h.
 // The context renders into FBOs; the tiny OSMesa colour buffer is only there to make it current.
+// Determinism: llvmpipe bins each frame into 64x64 tiles and every tile is rasterized by one
+// thread in submission order, so the pixels do not depend on LP_NUM_THREADS (the tests compare a
+// one-thread process with the default); we leave LP_NUM_THREADS alone, as it only sets speed.
 #include <GL/osmesa.h>
 
 #include <array>

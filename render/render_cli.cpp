@@ -29,6 +29,7 @@ void register_cli(CLI::App& app, cli::Context& ctx) {
     nlohmann::json manifest = io::JsonDoc::load(manifest_file).root();
     const nlohmann::json settings = manifest.value("render_settings", nlohmann::json());
     validate_settings(settings, manifest_file.string());
+    io::install_signal_handlers();  // Ctrl-C stops between frames; each PNG is written whole, a partial video is removed
     RenderRequest req = opt->request;
     req.video = !opt->no_video;
     const nlohmann::json info = render_run(dir, settings, req);

@@ -47,7 +47,11 @@ nlohmann::json render_run(const std::filesystem::path& run_dir, const nlohmann::
   const std::vector<double>& times = request.times.empty() ? s.snapshot_times_s : request.times;
   int frames = 0, videos = 0;
   Worker worker;  // PNG and video encoding overlap the drawing of the next frame
+  auto poll = [&](const std::filesystem::path& where) {
+    if (io::interrupted()) throw Error("interrupted while rendering " + where.string());
+  };
   auto save = [&](fs_path path, Image img) {
+    poll(path);
     worker.push([path = std::move(path), img = std::move(img)] { write_png(path, img, kPngCompression); });
     ++frames;
   };
@@ -92,6 +96,7 @@ nlohmann::json render_run(const std::filesystem::path& run_dir, const nlohmann::
       const Camera cam = named_camera(v.camera);
       for (int k = 0; k < n; ++k) {
         const double t = scene.poses().t_begin() + k / (v.fps * v.slowdown);  // poses interpolated at frame times
+        poll(dir / ("video." + v.format));
         worker.push([writer, img = renderer.draw(scene.frame(t, cam, s.overlay, s.trail))] { writer->add(img); });
       }
       worker.push([writer] { writer->finish(); });

@@ -268,8 +268,8 @@ Mat4 follow_transform(const std::string& follows, const Model& model, const Pose
 const std::array<const char*, 4> kCameraNames = {"sagittal", "frontal", "transverse", "oblique"};
 
 Camera named_camera(const std::string& name) {
-  const Vec3 target(0.07, 0.0, 0.16);
-  const double d = 1.35;
+  const Vec3 target(0.07, 0.0, 0.15);  // the knee (z 0.50) to the lowest toes of a plantarflexed foot (z -0.15)
+  const double d = 1.45;
   if (name == "sagittal") return {target + Vec3(0, -d, 0), target, Vec3::UnitZ()};        // from the lateral side (-y)
   if (name == "frontal") return {target + Vec3(d, 0, 0), target, Vec3::UnitZ()};          // from the front, looking toward -x
   if (name == "transverse") return {Vec3(0.09, 0, 1.05), Vec3(0.09, 0, 0), Vec3::UnitX()};  // from above, anterior up

@@ -2,6 +2,9 @@
 // (the two-process determinism test runs this twice).
 //   render_tool fixture DIR [settings-json]
 //   render_tool frame DIR OUT.png [osmesa|egl] [t]
+//   render_tool render RUN_DIR [options of `talus render`]   (the subcommand without the whole program)
+#include <CLI/CLI.hpp>
+
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -34,7 +37,17 @@ int main(int argc, char** argv) {
       std::printf("%s | %s | %s\n", r.vendor().c_str(), r.renderer().c_str(), r.version().c_str());
       return 0;
     }
+    if (cmd == "render") {
+      CLI::App app;
+      talus::cli::Context ctx;
+      register_cli(app, ctx);
+      app.parse(argc, argv);
+      return ctx.exit_code;
+    }
     std::fprintf(stderr, "usage: render_tool fixture DIR [settings] [horizon] | frame DIR OUT.png [gl] [t]\n");
+    return 64;
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "render_tool: %s\n", e.what());
     return 64;
   } catch (const talus::Error& e) {
     std::fprintf(stderr, "render_tool: %s\n", e.what());
