@@ -427,10 +427,10 @@ FigureSpec fig19(const RunData& run) {
   f.fig.plot_w = 300;
   f.fig.plot_h = 260;
   const std::string kAxisJ = "#d97a00", kAxisI = "#6a3d9a", kBody = "#333333";
-  f.fig.legend = {{"talus (massless link) P_j\u2013P_i", style_of("#8a8a8a", 5.0), Kind::Line},
+  f.fig.legend = {{"talus (massless link) P_j\u2013P_i", style_of("#6b6b6b", 5.0), Kind::Line},
                   {"talocrural axis s_j", style_of(kAxisJ, 2.0), Kind::Line},
                   {"talocalcaneal axis s_i", style_of(kAxisI, 2.0), Kind::Line},
-                  {"segment centres of mass", style_of(kBody, 4.0), Kind::Marker}};
+                  {"main foot's centre of mass", style_of(kBody, 4.0), Kind::Marker}};
   std::size_t k = 0;
   for (const CaseData* c : link_cases(run)) {
     Panel p;
@@ -467,18 +467,18 @@ FigureSpec fig19(const RunData& run) {
     if (bl && vec3(*bl, "position_m", rl)) {
       double dx = rl.x - Pj.x, dz = rl.z - Pj.z, n = std::hypot(dx, dz);
       if (n > 0) {
-        Series g = seg("leg (towards its centre of mass)", Pj, {Pj.x + 0.09 * dx / n, 0, Pj.z + 0.09 * dz / n},
-                       style_of("#b5b5b5", 8.0));
+        Series g = seg("leg (towards its centre of mass)", Pj, {Pj.x + 0.07 * dx / n, 0, Pj.z + 0.07 * dz / n},
+                       style_of("#d4d4d4", 7.0));
         g.counted = false;
         p.series.push_back(std::move(g));
       }
     }
     if (bf && vec3(*bf, "position_m", rf)) {
-      Series g = seg("main foot (to its centre of mass)", Pi, rf, style_of("#b5b5b5", 8.0));
+      Series g = seg("main foot (to its centre of mass)", Pi, rf, style_of("#d4d4d4", 7.0));
       g.counted = false;
       p.series.push_back(std::move(g));
     }
-    p.series.push_back(seg("talus P_j-P_i", Pj, Pi, style_of("#8a8a8a", 5.0)));
+    p.series.push_back(seg("talus P_j-P_i", Pj, Pi, style_of("#6b6b6b", 6.0)));
     Series ax_j = seg("talocrural axis s_j (x-z projection)", {Pj.x - L * sj.x, 0, Pj.z - L * sj.z},
                       {Pj.x + L * sj.x, 0, Pj.z + L * sj.z}, style_of(kAxisJ, 2.0));
     ax_j.arrow = "end";
@@ -495,7 +495,7 @@ FigureSpec fig19(const RunData& run) {
     if (c->model.contains("bodies") && c->model["bodies"].is_array())
       for (const json& bd : c->model["bodies"]) {
         Vec3 r;
-        if (bd.value("name", "") == leg_name) continue;  // off the panel
+        if (bd.value("name", "") != foot_name) continue;  // the leg's and the toes' would only widen the panel
         if (vec3(bd, "position_m", r)) {
           coms.x.push_back(r.x);
           coms.y.push_back(r.z);
@@ -514,8 +514,9 @@ FigureSpec fig19(const RunData& run) {
   }
   f.caption = "Sagittal-plane schematic of the link-length cases, drawn from each case's model.json: the talocrural "
               "centre P_j on the leg, the talocalcaneal centre P_i on the main foot, the talus as the grey link "
-              "between them, the two joint axes projected onto the x-z plane (drawn 0.1 m long) and the toes' and "
-              "main foot's centres of mass (dots); equal scales on both axes. This geometry is not printed in the "
+              "between them, the two joint axes projected onto the x-z plane (drawn 0.1 m long; the talocrural axis runs "
+              "almost mediolaterally, so its projection is short), the main foot's centre of mass (dot) and, light grey, "
+              "the leg and the foot; equal scales on both axes. This geometry is not printed in the "
               "paper (its Fig. 9 only draws it); SPEC \u00a72 fixes it.";
   return f;
 }

@@ -314,6 +314,14 @@ mu::data pictures_data(const RunData& run, bool& any) {
 }
 
 std::string vec_text(const json& v) { return v.is_null() ? "\u2013" : value_text(v); }
+// a unit vector with five significant digits
+std::string vec5(const json& v) {
+  if (!v.is_array()) return vec_text(v);
+  std::string s = "(";
+  for (std::size_t i = 0; i < v.size(); ++i)
+    s += (i ? ", " : "") + (v[i].is_number() ? svg::general(v[i].get<double>(), 5) : value_text(v[i]));
+  return s + ")";
+}
 
 void model_data(const RunData& run, mu::data& root) {
   const CaseData* first = nullptr;
@@ -373,8 +381,8 @@ void model_data(const RunData& run, mu::data& root) {
         d.set("type", type);
         d.set("pj", vec_text(get(j, "point_j_m")));
         d.set("pi", vec_text(get(j, "point_i_m")));
-        d.set("si", vec_text(get(j, "axis_i")));
-        d.set("sj", vec_text(get(j, "axis_j")));
+        d.set("si", vec5(get(j, "axis_i")));
+        d.set("sj", vec5(get(j, "axis_j")));
         d.set("l", get(j, "link_length_m").is_null() ? std::string(type == "universal" ? "0 (classical)" : "\u2013")
                                                       : value_text(get(j, "link_length_m")));
         ankle.push_back(d);
@@ -386,10 +394,16 @@ void model_data(const RunData& run, mu::data& root) {
       for (const json& f : c.model["forces"]) {
         mu::data it;
         it.set("type", str(f, "type", "?"));
-        std::string params;
-        for (auto p = f.begin(); p != f.end(); ++p)
-          if (p.key() != "type") params += (params.empty() ? "" : "; ") + p.key() + " = " + value_text(p.value());
-        if (!params.empty()) it.set("params", params);
+        const json& en = get(f, "enabled");
+        if (en.is_boolean() && !en.get<bool>()) {
+          it.set("off", true);  // a disabled element: named, its parameters left out
+        } else {
+          std::string params;
+          for (auto p = f.begin(); p != f.end(); ++p)
+            if (p.key() != "type" && p.key() != "enabled")
+              params += (params.empty() ? "" : "; ") + p.key() + " = " + value_text(p.value());
+          if (!params.empty()) it.set("params", params);
+        }
         items.push_back(it);
       }
     fr.set("items", items);
