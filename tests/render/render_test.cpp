@@ -10,6 +10,8 @@
 #include <cstdlib>
 #include <fstream>
 
+#include <unistd.h>
+
 #include "io/errors.h"
 #include "io/io.h"
 #include "render/case_scene.h"
@@ -36,8 +38,11 @@ fs::path out_dir() {
 // one fixture run folder shared by the tests that only read it
 const fs::path& fixture_dir() {
   static const fs::path d = [] {
-    fs::path p = fs::current_path() / "render_test_output" / "fixture";
+    // one per process: ctest -j runs the tests of this binary as concurrent processes
+    fs::path p = fs::current_path() / "render_test_output" / ("fixture-" + std::to_string(::getpid()));
     fs::remove_all(p);
+    static const fs::path keep = p;
+    std::atexit([] { std::error_code ec; fs::remove_all(keep, ec); });
     synthetic::write_fixture(p, nlohmann::json::object(), 1.0, 0.001,
                         {synthetic::FixtureCase{"free-motion", "modified", 0.0417}, synthetic::FixtureCase{"free-motion", "classical", 0.0}});
     return p;
