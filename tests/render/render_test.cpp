@@ -337,6 +337,8 @@ TEST(Image, MatchesTheBaselines) {
     ASSERT_TRUE(fs::exists(b)) << b << " is missing: regenerate with tests/render/update_baselines.sh";
     expect_close(img, read_png(b), out, cam);
   }
+  if (update) return;
+  ASSERT_TRUE(fs::exists(base / "fingerprint.txt")) << "the baselines lack the fingerprint of the renderer that made them";
   const std::string fp = io::read_file(base / "fingerprint.txt");
   if (fp != fingerprint(*gl.r) + "\n")
     std::printf("note: baselines were made by %s this renderer is %s\n", fp.c_str(), fingerprint(*gl.r).c_str());
