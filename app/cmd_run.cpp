@@ -1,11 +1,13 @@
 // talus run / verify: simulate an experiment set into a staged folder, render it, report it,
 // and only then put it in place (docs/LAYOUT.md, README "Nothing lost").
+#include <algorithm>
 #include <cstdio>
+#include <sstream>
 #include <filesystem>
 #include <thread>
 
 #include <CLI/CLI.hpp>
-#include <spdlog/sinks/basic_file_sink.h>
+#include <spdlog/sinks/ostream_sink.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
@@ -13,6 +15,7 @@
 #include "io/io.h"
 #include "render/render.h"
 #include "reports/report.h"
+#include "runner/merge.h"
 #include "runner/run.h"
 
 namespace talus::app {
@@ -26,10 +29,33 @@ fs::path default_experiment() {
   return fs::path(TALUS_SOURCE_DIR) / "experiments" / "paper.json";
 }
 
+// the log of a run, kept in memory and written with a checked write into the run folder (a full
+// disk is reported like any other failed write); no timestamps, so run.log is deterministic
+// except for the wall times it quotes
+class LogCapture {
+ public:
+  LogCapture() : sink_(std::make_shared<spdlog::sinks::ostream_sink_mt>(text_)) {
+    sink_->set_pattern("[%l] %v");
+    spdlog::default_logger()->sinks().push_back(sink_);
+  }
+  ~LogCapture() {
+    auto& sinks = spdlog::default_logger()->sinks();
+    sinks.erase(std::remove(sinks.begin(), sinks.end(), sink_), sinks.end());
+  }
+  void write(const fs::path& path) {
+    spdlog::default_logger()->flush();
+    io::write_file(path, text_.str());
+  }
+
+ private:
+  std::ostringstream text_;
+  std::shared_ptr<spdlog::sinks::ostream_sink_mt> sink_;
+};
+
 struct RunArgs {
   std::string experiment, out, gl = "osmesa", shard, log_level = "info";
   std::vector<std::string> studies, cases;
-  bool no_render = false, no_video = false, no_cost = false;
+  bool no_render = false, no_video = false, no_cost = false, no_progress = false;
   int jobs = 0;
 };
 
@@ -43,6 +69,7 @@ int do_run(const RunArgs& a) {
   opt.studies = a.studies;
   opt.cases = a.cases;
   opt.cost = !a.no_cost;
+  opt.progress = !a.no_progress;
   opt.jobs = a.jobs > 0 ? a.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   if (!a.shard.empty()) {
     int k = 0, n = 0;
@@ -57,16 +84,11 @@ int do_run(const RunArgs& a) {
 
   io::install_signal_handlers();
   io::StagedRun staged(out);
-  auto file_sink = std::make_shared<spdlog::sinks::basic_file_sink_mt>((staged.dir() / "run.log").string(), true);
-  file_sink->set_pattern("[%l] %v");  // no timestamps: run.log is part of the run
-  spdlog::default_logger()->sinks().push_back(file_sink);
-  struct SinkGuard {
-    ~SinkGuard() { spdlog::default_logger()->sinks().pop_back(); }
-  } guard;
+  LogCapture log;
   spdlog::info("talus {}: {} -> {}", TALUS_VERSION, exp_path.string(), out.string());
   const runner::RunSummary sum = runner::run_experiment(ex, staged.dir(), opt);
   spdlog::info("{} cases, {} failed, numerics {:.3f} s wall", sum.cases, sum.failed, sum.numerics_wall_s);
-  if (io::interrupted()) throw Error("interrupted; the previous contents of " + out.string() + " are untouched");
+  if (io::interrupted()) throw InterruptedError("interrupted; the previous contents of " + out.string() + " are untouched");
   if (!a.no_render) {
     render::RenderRequest req;
     req.gl = a.gl;
@@ -76,12 +98,29 @@ int do_run(const RunArgs& a) {
     manifest["render"] = info;
     io::write_file(staged.dir() / "manifest.json", manifest.dump(2) + "\n");
   }
-  if (io::interrupted()) throw Error("interrupted; the previous contents of " + out.string() + " are untouched");
+  if (io::interrupted()) throw InterruptedError("interrupted; the previous contents of " + out.string() + " are untouched");
   reports::write_report(staged.dir());
-  spdlog::default_logger()->flush();
+  log.write(staged.dir() / "run.log");
   staged.commit();
   std::printf("%s: %d cases (%d failed), report %s\n", out.string().c_str(), sum.cases, sum.failed,
               (out / "index.html").string().c_str());
+  return sum.failed ? kExitPartial : kExitOk;
+}
+
+struct MergeArgs {
+  std::vector<std::string> shards;
+  std::string out;
+};
+
+int do_merge(const MergeArgs& a) {
+  io::install_signal_handlers();
+  std::vector<fs::path> shards(a.shards.begin(), a.shards.end());
+  io::StagedRun staged(a.out);
+  const runner::RunSummary sum = runner::merge_runs(shards, staged.dir());
+  reports::write_report(staged.dir());
+  if (io::interrupted()) throw InterruptedError("interrupted; " + a.out + " is untouched");
+  staged.commit();
+  std::printf("%s: %d cases (%d failed) merged from %zu shards\n", a.out.c_str(), sum.cases, sum.failed, shards.size());
   return sum.failed ? kExitPartial : kExitOk;
 }
 
@@ -100,10 +139,17 @@ void register_run_commands(CLI::App& app, cli::Context& ctx) {
   run->add_flag("--no-render", a->no_render, "skip snapshots and videos");
   run->add_flag("--no-video", a->no_video, "render snapshots but no videos");
   run->add_flag("--no-cost", a->no_cost, "skip the cost runs");
+  run->add_flag("--no-progress", a->no_progress, "no live progress on stderr");
   run->add_option("--gl", a->gl, "OpenGL back end for rendering")->check(CLI::IsMember({"osmesa", "egl"}));
   run->add_option("--log-level", a->log_level, "trace, debug, info, warn, error")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}));
   run->callback([a, &ctx] { ctx.exit_code = do_run(*a); });
+
+  auto margs = std::make_shared<MergeArgs>();
+  CLI::App* merge = app.add_subcommand("merge", "Assemble the run folders of talus run --shard K/N into one run with one report");
+  merge->add_option("shards", margs->shards, "shard run folders")->required();
+  merge->add_option("--out,-o", margs->out, "merged run folder to write")->required();
+  merge->callback([margs, &ctx] { ctx.exit_code = do_merge(*margs); });
 
   auto dir = std::make_shared<std::string>();
   CLI::App* verify = app.add_subcommand("verify", "Re-check every file of a run folder against the sizes and SHA-256 "

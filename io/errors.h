@@ -16,6 +16,7 @@ enum ExitCode : int {
   kExitSoftware = 70,    // internal error
   kExitCantCreate = 73,  // output folder cannot be created
   kExitIo = 74,          // I/O error while writing (disk full, ...)
+  kExitInterrupted = 130,  // stopped by SIGINT/SIGTERM; previous results untouched
 };
 
 struct Error : std::runtime_error {
@@ -46,6 +47,11 @@ struct CantCreateError : Error {
 struct IoError : Error {
   using Error::Error;
   int exit_code() const override { return kExitIo; }
+};
+// stopped by SIGINT / SIGTERM
+struct InterruptedError : Error {
+  using Error::Error;
+  int exit_code() const override { return kExitInterrupted; }
 };
 // bad command line
 struct UsageError : Error {

@@ -6,10 +6,13 @@
 #include <mutex>
 #include <thread>
 
+#include <unistd.h>
+
 #include <Eigen/Core>
 #include <spdlog/spdlog.h>
 #include <sundials/sundials_config.h>
 
+#include "io/errors.h"
 #include "runner/findings.h"
 #include "runner/simulate.h"
 
@@ -46,8 +49,8 @@ std::string num(double v) {
   return std::string(buf, r.ptr);
 }
 
-json case_entry(const CaseSpec& c, const CaseResult& r) {
-  json e = {{"study", c.study}, {"case", c.id}, {"label", c.label}, {"dir", c.dir()},
+json case_entry(const CaseSpec& c, const CaseResult& r, size_t index) {
+  json e = {{"index", index}, {"study", c.study}, {"case", c.id}, {"label", c.label}, {"dir", c.dir()},
             {"status", r.ok ? "ok" : "failed"}, {"horizon_s", r.horizon_s}, {"report_step_s", c.report_step_s},
             {"solver", {{"method", "CVODE BDF, dense direct linear solver, difference-quotient Jacobian"},
                         {"rtol", c.solver.rtol}, {"atol", c.solver.atol}, {"max_order", c.solver.max_order},
@@ -56,12 +59,82 @@ json case_entry(const CaseSpec& c, const CaseResult& r) {
                         {"euler_stabilization_per_s", c.euler_stabilization}}},
             {"counters", counters_json(r.counters)}, {"wall_s", r.wall_s},
             {"max_constraint_norm", r.max_constraint_norm}, {"energy_drift", r.energy_drift},
-            {"euler_norm_drift", r.euler_norm_drift}, {"rows", r.rows}};
+            {"euler_norm_drift", r.euler_norm_drift}, {"euler_norm_max_dev", r.euler_norm_max_dev}, {"rows", r.rows}};
   if (!r.ok) e["error"] = r.error;
   return e;
 }
 
+size_t case_index(const Experiment& ex, const CaseSpec& c) {
+  const auto all = ex.all_cases();
+  return static_cast<size_t>(std::find(all.begin(), all.end(), &c) - all.begin());
+}
+
+// one line per running case: on a terminal a live status line, otherwise a log line every 10 s
+class ProgressPrinter {
+ public:
+  ProgressPrinter(const std::vector<const CaseSpec*>& cases, std::vector<Progress>& p, bool enabled)
+      : cases_(cases), p_(p), tty_(isatty(fileno(stderr))) {
+    if (enabled) thread_ = std::thread([this] { loop(); });
+  }
+  ~ProgressPrinter() { stop(); }
+  void stop() {
+    if (!thread_.joinable()) return;
+    done_ = true;
+    thread_.join();
+    if (tty_) std::fprintf(stderr, "\r\033[K");
+  }
+
+ private:
+  void loop() {
+    const auto start = std::chrono::steady_clock::now();
+    auto last_log = start;
+    while (!done_) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(200));
+      const auto now = std::chrono::steady_clock::now();
+      const bool log_now = now - last_log > std::chrono::seconds(10);
+      if (!tty_ && !log_now) continue;
+      last_log = now;
+      int finished = 0;
+      std::string line;
+      for (size_t i = 0; i < cases_.size(); ++i) {
+        const int st = p_[i].state;
+        if (st >= 2) ++finished;
+        if (st != 1) continue;
+        const double t = p_[i].t, h = p_[i].horizon_s;
+        char buf[160];
+        std::snprintf(buf, sizeof buf, "%s %.2f/%.2f s", cases_[i]->dir().c_str(), t, h);
+        line += (line.empty() ? "" : " | ") + std::string(buf);
+        if (!tty_) spdlog::info("progress: {} ({} of {} cases finished)", buf, finished, cases_.size());
+      }
+      if (tty_) std::fprintf(stderr, "\r\033[K[%d/%zu] %s", finished, cases_.size(), line.substr(0, 200).c_str());
+    }
+  }
+  const std::vector<const CaseSpec*>& cases_;
+  std::vector<Progress>& p_;
+  bool tty_;
+  std::atomic<bool> done_{false};
+  std::thread thread_;
+};
+
 }  // namespace
+
+std::string cost_csv(const json& cost) {
+  std::string out = "study,case,horizon_s,nfe,nfe_ls,nsteps,nje,netf,nni,nncf,wall_s,status\n";
+  for (const auto& e : cost) {
+    const json& k = e["counters"];
+    out += e["study"].get<std::string>() + "," + e["case"].get<std::string>() + "," + num(e["horizon_s"].get<double>());
+    for (const char* f : {"nfe", "nfe_ls", "nsteps", "nje", "netf", "nni", "nncf"}) {
+      out += ',';
+      out += std::to_string(k[f].get<long>());
+    }
+    out += ',';
+    out += num(e["wall_s"].get<double>());
+    out += ',';
+    out += e["status"].get<std::string>();
+    out += '\n';
+  }
+  return out;
+}
 
 std::vector<const CaseSpec*> select_cases(const Experiment& ex, const RunOptions& opt) {
   std::vector<const CaseSpec*> out;
@@ -88,10 +161,13 @@ RunSummary run_experiment(const Experiment& ex, const std::filesystem::path& dir
   std::vector<CaseResult> cost(cost_jobs.size());
   std::mutex log_mutex;
   const auto t0 = std::chrono::steady_clock::now();
+  std::vector<Progress> progress(cases.size());
+  ProgressPrinter printer(cases, progress, opt.progress);
   parallel_for(cases.size() + cost_jobs.size(), opt.jobs, [&](size_t i) {
+    if (io::interrupted()) return;
     if (i < cases.size()) {
       const CaseSpec& c = *cases[i];
-      results[i] = run_case(c, ex.model_doc, true, c.horizon_s);
+      results[i] = run_case(c, ex.model_doc, true, c.horizon_s, &progress[i]);
       std::lock_guard lock(log_mutex);
       const CaseResult& r = results[i];
       if (r.ok)
@@ -105,7 +181,9 @@ RunSummary run_experiment(const Experiment& ex, const std::filesystem::path& dir
       cost[i - cases.size()] = run_case(*c, ex.model_doc, false, h);
     }
   });
+  printer.stop();
   sum.numerics_wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (io::interrupted()) throw InterruptedError("interrupted during the simulations");
 
   json jcases = json::array();
   for (size_t i = 0; i < cases.size(); ++i) {
@@ -122,24 +200,18 @@ RunSummary run_experiment(const Experiment& ex, const std::filesystem::path& dir
     } else {
       ++sum.failed;
     }
-    jcases.push_back(case_entry(c, r));
+    jcases.push_back(case_entry(c, r, case_index(ex, c)));
   }
-  std::string cost_csv = "study,case,horizon_s,nfe,nfe_ls,nsteps,nje,netf,nni,nncf,wall_s,status\n";
   json jcost = json::array();
   for (size_t i = 0; i < cost.size(); ++i) {
     const CaseSpec& c = *cost_jobs[i].first;
     const CaseResult& r = cost[i];
-    const auto& k = r.counters;
-    cost_csv += c.study + "," + c.id + "," + num(r.horizon_s) + "," + std::to_string(k.nfe) + "," +
-                std::to_string(k.nfe_ls) + "," + std::to_string(k.nsteps) + "," + std::to_string(k.nje) + "," +
-                std::to_string(k.netf) + "," + std::to_string(k.nni) + "," + std::to_string(k.nncf) + "," +
-                num(r.wall_s) + "," + (r.ok ? "ok" : "failed") + "\n";
-    json e = {{"study", c.study}, {"case", c.id}, {"horizon_s", r.horizon_s}, {"status", r.ok ? "ok" : "failed"},
-              {"counters", counters_json(k)}, {"wall_s", r.wall_s}};
+    json e = {{"index", case_index(ex, c)}, {"study", c.study}, {"case", c.id}, {"horizon_s", r.horizon_s},
+              {"status", r.ok ? "ok" : "failed"}, {"counters", counters_json(r.counters)}, {"wall_s", r.wall_s}};
     if (!r.ok) e["error"] = r.error;
     jcost.push_back(e);
   }
-  if (opt.cost) io::write_file(dir / "cost.csv", cost_csv);
+  if (opt.cost) io::write_file(dir / "cost.csv", cost_csv(jcost));
 
   json manifest = {
       {"program", {{"name", "talus"}, {"version", TALUS_VERSION}}},

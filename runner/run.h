@@ -14,6 +14,7 @@ struct RunOptions {
   int jobs = 1;
   int shard_index = 0, shard_count = 1;     // run the cases with (index mod count) == shard_index
   bool cost = true;
+  bool progress = true;                     // live progress on stderr (a line on a terminal)
 };
 
 struct RunSummary {
@@ -24,6 +25,9 @@ struct RunSummary {
 // writes into `dir` (an existing, empty folder): experiment.json, <study>/<case>/*, cost.csv,
 // findings.json and manifest.json (without its file list)
 RunSummary run_experiment(const Experiment& ex, const std::filesystem::path& dir, const RunOptions& opt);
+
+// cost.csv from the manifest's "cost" entries
+std::string cost_csv(const nlohmann::json& cost);
 
 // the cases selected by the options, in experiment order
 std::vector<const CaseSpec*> select_cases(const Experiment& ex, const RunOptions& opt);

@@ -4,7 +4,9 @@
 #include <chrono>
 #include <cmath>
 #include <numbers>
+#include <optional>
 
+#include "io/io.h"
 #include "runner/model.h"
 
 namespace talus::runner {
@@ -35,7 +37,8 @@ json counters_json(const core::SolverCounters& c) {
           {"netf", c.netf}, {"nni", c.nni}, {"nncf", c.nncf}, {"bad_states", c.bad_states}};
 }
 
-CaseResult run_case(const CaseSpec& spec, const io::JsonDoc& model_doc, bool outputs, double horizon_s) {
+CaseResult run_case(const CaseSpec& spec, const io::JsonDoc& model_doc, bool outputs, double horizon_s,
+                    Progress* progress) {
   CaseResult res;
   res.study = spec.study;
   res.id = spec.id;
@@ -49,9 +52,11 @@ CaseResult run_case(const CaseSpec& spec, const io::JsonDoc& model_doc, bool out
   res.model = model->resolved;
 
   const auto t0 = std::chrono::steady_clock::now();
+  if (progress) { progress->horizon_s = horizon_s; progress->state = 1; }
+  std::optional<core::CvodeIntegrator> integ;
   try {
-    core::CvodeIntegrator integ(sys, spec.solver);
-    const int nq = sys.nq(), n = integ.size(), ob = model->observe;
+    integ.emplace(sys, spec.solver);
+    const int nq = sys.nq(), n = integ->size(), ob = model->observe;
     const auto& cols = timeseries_columns();
     std::vector<double> ydot(static_cast<size_t>(n));
     core::State s;
@@ -59,7 +64,7 @@ CaseResult run_case(const CaseSpec& spec, const io::JsonDoc& model_doc, bool out
 
     // one output row at the integrator's current state
     auto row = [&](double t, const double* y, bool first) {
-      integ.rhs(t, y, ydot.data());  // accelerations, and Φ as a by-product
+      integ->rhs(t, y, ydot.data());  // accelerations, and Φ as a by-product
       core::make_state(sys.nb(), y, y + nq, t, s);
       const double cn = sys.last_phi().size() ? sys.last_phi().norm() : 0.0;
       const double kin = sys.kinetic_energy(s);
@@ -81,7 +86,8 @@ CaseResult run_case(const CaseSpec& spec, const io::JsonDoc& model_doc, bool out
       }
       const double m_d = model->damper ? model->damper->moment(s).norm() : 0.0;
       res.max_constraint_norm = std::max(res.max_constraint_norm, cn);
-      res.euler_norm_drift = std::max(res.euler_norm_drift, euler_dev);
+      res.euler_norm_max_dev = std::max(res.euler_norm_max_dev, euler_dev);
+      res.euler_norm_drift = euler_dev;  // the last row's is kept
       const double balance = total - e0_total;
       res.energy_drift = std::max(res.energy_drift, std::abs(balance) / std::max(std::abs(e0_mech), 1e-300));
       ++res.rows;
@@ -123,26 +129,37 @@ CaseResult run_case(const CaseSpec& spec, const io::JsonDoc& model_doc, bool out
           for (const char* c : {".x", ".y", ".z"}) res.poses_csv += "," + j.name + p + c;
       res.poses_csv += '\n';
     }
-    row(0.0, integ.y(), true);
+    row(0.0, integ->y(), true);
     if (outputs) {
       // reporting instants t_k = k h, computed from k (no accumulated rounding); the last is the horizon
       const long steps = std::lround(std::ceil(horizon_s / spec.report_step_s - 1e-9));
       for (long k = 1; k <= steps; ++k) {
         const double t = k == steps ? horizon_s : static_cast<double>(k) * spec.report_step_s;
-        integ.advance_to(t);
-        row(t, integ.y(), false);
+        integ->advance_to(t);
+        row(t, integ->y(), false);
+        if ((k & 63) == 0) {
+          if (progress) { progress->t = t; progress->rows = k; }
+          if (io::interrupted()) {
+            res.interrupted = true;
+            throw core::SolverError("interrupted at t = " + std::to_string(t) + " s");
+          }
+        }
       }
     } else {
-      integ.advance_to(horizon_s);
-      row(horizon_s, integ.y(), false);
+      integ->advance_to(horizon_s);
+      row(horizon_s, integ->y(), false);
     }
-    res.counters = integ.counters();
+    res.counters = integ->counters();
     res.ok = true;
   } catch (const core::SolverError& e) {
     res.ok = false;
     res.error = e.what();
+    if (integ) {
+      try { res.counters = integ->counters(); } catch (const core::SolverError&) {}
+    }
   }
   res.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (progress) { progress->t = res.ok ? horizon_s : progress->t.load(); progress->state = res.ok ? 2 : 3; }
   if (outputs && res.ok) {
     std::string sto = "timeseries\nversion=1\nnRows=" + std::to_string(res.rows) + "\nnColumns=" +
                       std::to_string(timeseries_columns().size()) + "\ninDegrees=yes\nendheader\ntime";

@@ -1,6 +1,7 @@
 // Runs one case: builds its system, integrates it with CVODE to the horizon, and produces the
 // case's outputs (timeseries.csv, timeseries.sto, poses.csv, model.json) in memory.
 #pragma once
+#include <atomic>
 #include <string>
 
 #include "core/cvode_integrator.h"
@@ -12,12 +13,14 @@ struct CaseResult {
   std::string study, id;
   bool ok = false;
   std::string error;          // the solver's message when !ok
+  bool interrupted = false;   // stopped by SIGINT/SIGTERM
   core::SolverCounters counters;
   double wall_s = 0.0;
   double horizon_s = 0.0;
   double max_constraint_norm = 0.0;
   double energy_drift = 0.0;       // max |energy_balance| / |E(0)|  (E = kinetic + potential)
-  double euler_norm_drift = 0.0;   // max |‖p‖ - 1|
+  double euler_norm_drift = 0.0;   // |‖p(T)‖ - 1| at the horizon, max over bodies
+  double euler_norm_max_dev = 0.0; // max over the reporting instants of |‖p‖ - 1|
   long rows = 0;
   std::string timeseries_csv, timeseries_sto, poses_csv;
   json model;
@@ -26,8 +29,17 @@ struct CaseResult {
 // the columns of timeseries.csv, in order (docs/LAYOUT.md)
 const std::vector<std::string>& timeseries_columns();
 
+// live progress of one case, read by the progress printer of another thread
+struct Progress {
+  std::atomic<double> t{0.0};    // simulated time reached (s)
+  std::atomic<long> rows{0};
+  std::atomic<int> state{0};     // 0 waiting, 1 running, 2 done, 3 failed
+  double horizon_s = 0.0;
+};
+
 // outputs = false: integrate to the horizon in one call (cost runs), no rows
-CaseResult run_case(const CaseSpec& spec, const io::JsonDoc& model_doc, bool outputs, double horizon_s);
+CaseResult run_case(const CaseSpec& spec, const io::JsonDoc& model_doc, bool outputs, double horizon_s,
+                    Progress* progress = nullptr);
 
 json counters_json(const core::SolverCounters& c);
 
