@@ -21,7 +21,8 @@ struct Ctx {
     throw ConfigError(file + ": /render" + ptr + ": expected " + expected + ", got " + got.dump());
   }
   void keys(const nlohmann::json& j, const std::string& ptr, std::initializer_list<const char*> allowed) const {
-    for (const auto& [k, v] : j.items()) {
+    for (const auto& item : j.items()) {
+      const std::string k = item.key();  // (clang 14 cannot capture a structured binding)
       if (std::none_of(allowed.begin(), allowed.end(), [&](const char* a) { return k == a; })) {
         std::string list;
         for (const char* a : allowed) list += std::string(list.empty() ? "" : ", ") + a;
