@@ -414,14 +414,35 @@ void model_data(const RunData& run, mu::data& root) {
 }
 
 void solver_data(const RunData& run, mu::data& root) {
-  std::vector<std::string> cols;
+  // settings equal in every case are listed once; the table shows only those that differ
+  std::vector<std::string> keys;
   for (const CaseData& c : run.cases) {
     const json& s = get(c.entry, "solver");
     if (!s.is_object()) continue;
     for (auto it = s.begin(); it != s.end(); ++it)
-      if (std::find(cols.begin(), cols.end(), it.key()) == cols.end()) cols.push_back(it.key());
+      if (std::find(keys.begin(), keys.end(), it.key()) == keys.end()) keys.push_back(it.key());
   }
-  std::sort(cols.begin(), cols.end());
+  std::sort(keys.begin(), keys.end());
+  std::vector<std::string> cols;
+  mu::list common;
+  for (const std::string& k : keys) {
+    const json* first = nullptr;
+    bool same = true;
+    for (const CaseData& c : run.cases) {
+      const json& v = get(get(c.entry, "solver"), k.c_str());
+      if (!first) first = &v;
+      else if (v != *first) same = false;
+    }
+    if (same && first && !first->is_null()) {
+      mu::data d;
+      d.set("name", k);
+      d.set("value", value_text(*first));
+      common.push_back(d);
+    } else {
+      cols.push_back(k);
+    }
+  }
+  root.set("solver_common", common);
   root.set("solver_columns", strings(cols));
   mu::list rows;
   for (const CaseData& c : run.cases) {
