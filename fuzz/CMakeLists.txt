@@ -23,3 +23,9 @@ target_link_libraries(fuzz_json_doc PRIVATE talus_io)
 
 talus_add_fuzzer(fuzz_csv fuzz_csv.cc)
 target_link_libraries(fuzz_csv PRIVATE talus_io)
+
+talus_add_fuzzer(fuzz_mesh fuzz_mesh.cpp)
+target_link_libraries(fuzz_mesh PRIVATE talus_render)
+
+talus_add_fuzzer(fuzz_model fuzz_model.cc)
+target_link_libraries(fuzz_model PRIVATE talus_runner)
