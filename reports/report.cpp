@@ -244,15 +244,18 @@ const SectionDef kSections[] = {
 
 std::string frame_alt_case(const CaseData& c) { return c.id(); }
 
-std::string video_camera(const RunData& run, const CaseData& c) {
-  for (const json* j : {&get(get(run.manifest, "render_settings"), "video"), &get(run.manifest, "render_settings"),
-                        &get(run.manifest, "render")}) {
-    std::string cam = str(*j, "camera");
-    if (cam.empty()) cam = str(*j, "video_camera");
+// the camera of the video: the experiment's render.video.camera as recorded in the manifest, else
+// the renderer's default (render/settings.h: "oblique")
+std::string video_camera(const RunData& run, bool& recorded) {
+  recorded = true;
+  for (const json* j : {&get(run.manifest, "render"), &get(get(run.manifest, "render"), "video"),
+                        &get(get(run.manifest, "render_settings"), "video")}) {
+    std::string cam = str(*j, "video_camera");
+    if (cam.empty()) cam = str(*j, "camera");
     if (!cam.empty()) return cam;
   }
-  if (c.strips.size() == 1) return c.strips[0].camera;
-  return "not recorded in the manifest";
+  recorded = false;
+  return "oblique";
 }
 
 mu::data pictures_data(const RunData& run, bool& any) {
@@ -280,7 +283,14 @@ mu::data pictures_data(const RunData& run, bool& any) {
       s.set("src", v);
       s.set("name", c.study + "-" + c.name + "-" + fs::path(v).filename().string());
       s.set("type", fs::path(v).extension() == ".mp4" ? "video/mp4" : "video/webm");
-      s.set("camera", video_camera(run, c));
+      bool recorded = false;
+      std::string cam = video_camera(run, recorded);
+      s.set("camera", recorded ? cam : cam + " (the renderer's default)");
+      for (const Frame& f : c.frames)  // the first snapshot of that camera as the poster
+        if (f.camera == cam) {
+          s.set("poster", f.file);
+          break;
+        }
       videos.push_back(s);
     }
     for (std::size_t i = 0; i < c.frames.size();) {

@@ -525,6 +525,11 @@ std::string render_svg(const Figure& fig) {
       }
     }
     out += "</g>\n";
+    Range xr, yr;
+    panel_ranges(p, xr, yr);
+    if (yr.empty())
+      out += "<text class=\"no-data\" x=\"" + px(x0 + 0.5 * fig.plot_w) + "\" y=\"" + px(y0 + 0.5 * fig.plot_h) +
+             "\" text-anchor=\"middle\" font-size=\"" + fixed(kLabelFont, 0) + "\" fill=\"#8a8a8a\">no data</text>\n";
     // bars (with their value labels) and markers are drawn unclipped, on top
     for (std::size_t i = 0; i < p.series.size(); ++i) {
       const Series& s = p.series[i];

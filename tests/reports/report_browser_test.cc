@@ -55,7 +55,8 @@ TEST(ReportBrowser, OpensFromFileWithoutErrorsAndRendersAFullPageScreenshot) {
   for (const Element& e : d.elements) {
     std::string ref;
     if (e.name == "a") ref = e.attr("href");
-    if (e.name == "img" || e.name == "source" || e.name == "video") ref = e.attr("src");
+    if (e.name == "img" || e.name == "source") ref = e.attr("src");
+    if (e.name == "video") ref = e.attr("poster");
     if (ref.empty() || ref[0] == '#') continue;
     ++refs;
     EXPECT_EQ(ref.find("://"), std::string::npos) << ref;

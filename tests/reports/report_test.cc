@@ -186,7 +186,10 @@ TEST_F(Report, HtmlIsWellFormedLocalAndComplete) {
   EXPECT_NE(text.find("0.0417"), std::string::npos);
   // every local reference resolves
   for (const Element& e : d.elements) {
-    std::string ref = e.name == "a" ? e.attr("href") : (e.name == "img" || e.name == "source") ? e.attr("src") : "";
+    std::string ref = e.name == "a"                             ? e.attr("href")
+                      : (e.name == "img" || e.name == "source") ? e.attr("src")
+                      : e.name == "video"                       ? e.attr("poster")
+                                                                : "";
     if (ref.empty() || ref[0] == '#') continue;
     EXPECT_TRUE(fs::exists(dir / ref)) << e.name << " -> " << ref;
   }
