@@ -174,9 +174,19 @@ json evaluate_findings(const fs::path& run) {
     // 7. time to the plantarflexion limit with dissipation
     if (dc && dm) {
       const auto tc = first_plantarflexion(*dc, 35.0), tm = first_plantarflexion(*dm, 35.0);
+      // for comparison with the paper's reading of Fig. 17: when the mechanical energy reaches its
+      // plateau (within 1 % of the energy finally lost)
+      auto plateau = [](const Series& s) {
+        const double e0 = s.energy.front(), e_end = s.energy.back();
+        for (size_t i = 0; i < s.t.size(); ++i)
+          if (s.energy[i] - e_end <= 0.01 * (e0 - e_end)) return s.t[i];
+        return s.t.back();
+      };
       json nums = {{"first_35deg_classical_s", tc ? json(*tc) : json(nullptr)},
                    {"first_35deg_modified_s", tm ? json(*tm) : json(nullptr)},
-                   {"paper_classical_s", 0.73}, {"paper_modified_s", 0.43}};
+                   {"paper_classical_s", 0.73}, {"paper_modified_s", 0.43},
+                   {"energy_plateau_classical_s", plateau(*dc)}, {"energy_plateau_modified_s", plateau(*dm)},
+                   {"modified_reaches_limit_first", tc && tm && *tm < *tc}};
       const bool ok = tc && tm && std::abs(*tc - 0.73) <= 0.1 && std::abs(*tm - 0.43) <= 0.1;
       out.push_back(finding(7, "With dissipation the plantarflexion limit is reached at about 0.73 s (classical) and 0.43 s (modified).",
                             ok, nums, "first instant the latitude reaches 35 deg in the plantarflexion sector; "
