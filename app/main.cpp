@@ -28,7 +28,11 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     int rc = app.exit(e);
-    return rc == 0 ? 0 : talus::kExitUsage;
+    if (rc == 0) return 0;
+    // talus check documents 2 for usage errors (0 same, 1 differences, 2 usage/unreadable)
+    for (const CLI::App* sub : app.get_subcommands())
+      if (sub->get_name() == "check") return 2;
+    return talus::kExitUsage;
   } catch (const talus::Error& e) {
     std::fprintf(stderr, "talus: error: %s\n", e.what());
     return e.exit_code();
