@@ -65,6 +65,7 @@ int do_run(const RunArgs& a) {
   // everything is validated before any work: the experiment, every case's model, render settings
   const runner::Experiment ex = runner::load_experiment(exp_path);
   render::validate_settings(ex.render, exp_path.string());
+  if (!a.no_render) render::check_meshes(ex.render, exp_path.string());
   runner::RunOptions opt;
   opt.studies = a.studies;
   opt.cases = a.cases;

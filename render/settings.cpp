@@ -6,6 +6,7 @@
 
 #include "io/errors.h"
 #include "render/render.h"
+#include "render/mesh.h"
 #include "render/scene.h"
 
 #ifndef TALUS_SOURCE_DIR
@@ -120,5 +121,11 @@ RenderSettings parse_settings(const nlohmann::json& j, const std::string& file) 
 }
 
 void validate_settings(const nlohmann::json& settings, const std::string& file) { parse_settings(settings, file); }
+
+void check_meshes(const nlohmann::json& settings, const std::string& file) {
+  const RenderSettings s = parse_settings(settings, file);
+  const Placement p = load_placement(s.placement.empty() ? default_placement() : s.placement);
+  for (const auto& m : p.meshes) load_mesh(m.file);  // MeshError / MissingInputError naming the file
+}
 
 }  // namespace talus::render

@@ -209,6 +209,23 @@ TEST_F(RobustRun, UncreatableOutputIsExit73) {
   EXPECT_EQ(o.rc, 73) << o.output;
 }
 
+TEST_F(RobustRun, CorruptMeshStopsTheRunBeforeAnyWork) {
+  // a placement file naming a truncated copy of a bone mesh
+  fs::create_directories(dir_ / "meshes");
+  for (const auto& e : fs::directory_iterator(TALUS_TEST_SOURCE_DIR "/assets/meshes"))
+    fs::copy_file(e.path(), dir_ / "meshes" / e.path().filename());
+  const std::string foot = talus::io::read_file(dir_ / "meshes" / "r_foot.stl");
+  talus::io::write_file(dir_ / "meshes" / "r_foot.stl", foot.substr(0, 500));
+  experiment_["render"]["placement"] = (dir_ / "meshes" / "placement.json").string();
+  write_experiment();
+  const std::string cmd = std::string(TALUS_BINARY) + " run " + (dir_ / "exp.json").string() + " --no-progress --out " + (dir_ / "run").string();
+  const Outcome o = shell(cmd);
+  EXPECT_EQ(o.rc, 65) << o.output;
+  EXPECT_NE(o.output.find("r_foot.stl: truncated binary STL"), std::string::npos) << o.output;
+  EXPECT_EQ(o.output.find("RHS evaluations"), std::string::npos) << "a case ran before the mesh was checked";
+  EXPECT_FALSE(fs::exists(dir_ / "run"));
+}
+
 TEST_F(RobustRun, VerifyDetectsAChangedFile) {
   const fs::path out = dir_ / "run";
   ASSERT_EQ(shell(talus("--out " + out.string())).rc, 0);
