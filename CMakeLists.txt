@@ -10,6 +10,11 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 add_compile_options(-Wall -Wextra)
+# GCC 12 reports a false -Wrestrict inside libstdc++'s operator+(const char*, std::string&&) when it
+# is inlined at -O2/-O3 (GCC bug 105329, fixed in GCC 13); it says nothing about our code
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  add_compile_options(-Wno-restrict)
+endif()
 
 option(TALUS_BUILD_TESTS "Build the test suite" ON)
 option(TALUS_FUZZ "Build libFuzzer targets (clang only)" OFF)

@@ -88,7 +88,10 @@ TEST_F(RobustRun, ParallelAndSerialRunsAreByteIdentical) {
 
 TEST_F(RobustRun, MergedShardsEqualAnUnshardedRun) {
   ASSERT_EQ(shell(talus("--out " + (dir_ / "all").string())).rc, 0);
-  for (int k = 1; k <= 3; ++k) ASSERT_EQ(shell(talus("--shard " + std::to_string(k) + "/3 --out " + (dir_ / ("s" + std::to_string(k))).string())).rc, 0);
+  for (int k = 1; k <= 3; ++k) {
+    const std::string shard = std::to_string(k), out = (dir_ / ("s" + shard)).string();
+    ASSERT_EQ(shell(talus("--shard " + shard + "/3 --out " + out)).rc, 0);
+  }
   const Outcome m = shell(std::string(TALUS_BINARY) + " merge " + (dir_ / "s1").string() + " " + (dir_ / "s2").string() + " " +
                           (dir_ / "s3").string() + " --out " + (dir_ / "merged").string());
   ASSERT_EQ(m.rc, 0) << m.output;
