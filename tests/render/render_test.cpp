@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <fstream>
 
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include "io/errors.h"
@@ -224,6 +225,41 @@ TEST(Mesh, ABadMeshInThePlacementFailsTheRenderAndTheCliWithExitCode65) {
 }
 
 // ---- settings ---------------------------------------------------------------------------------
+
+TEST(Mesh, UnreadableMeshGivesMeshErrorNamingThePath) {
+  // tests run as root, whom permissions do not stop: the load runs in a child that drops to the
+  // unprivileged user nobody (65534) and reports the message through a pipe
+  const fs::path d = fs::temp_directory_path() / ("talus-mesh-perm-" + std::to_string(::getpid()));
+  fs::create_directories(d);
+  fs::permissions(d, fs::perms::owner_all | fs::perms::group_exec | fs::perms::others_exec);
+  const fs::path p = d / "r_talus.stl";
+  fs::copy_file(fs::path(TALUS_SOURCE_DIR) / "assets/meshes/r_talus.stl", p, fs::copy_options::overwrite_existing);
+  fs::permissions(p, fs::perms::none);
+  int fds[2];
+  ASSERT_EQ(pipe(fds), 0);
+  const pid_t pid = fork();
+  if (pid == 0) {
+    close(fds[0]);
+    std::string msg = "no error";
+    if (::getuid() == 0 && (setgid(65534) != 0 || setuid(65534) != 0)) msg = "cannot drop privileges";
+    else {
+      try { load_mesh(p); } catch (const MeshError& e) { msg = e.what(); } catch (const std::exception& e) { msg = std::string("other: ") + e.what(); }
+    }
+    if (write(fds[1], msg.data(), msg.size()) < 0) _exit(2);
+    _exit(0);
+  }
+  close(fds[1]);
+  std::string msg;
+  char buf[512];
+  for (ssize_t n; (n = read(fds[0], buf, sizeof buf)) > 0;) msg.append(buf, static_cast<size_t>(n));
+  close(fds[0]);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  fs::remove_all(d);
+  if (msg == "cannot drop privileges") GTEST_SKIP() << "this machine does not let root become nobody";
+  EXPECT_EQ(msg.rfind(p.string(), 0), 0u) << msg;
+  EXPECT_NE(msg.find("cannot open the mesh file"), std::string::npos) << msg;
+}
 
 TEST(Settings, DefaultsAndUnknownKeysWithTheirPath) {
   const RenderSettings s = parse_settings(nullptr, "e.json");
