@@ -12,26 +12,17 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "shell.h"
+
 namespace {
 
 namespace fs = std::filesystem;
 using json = nlohmann::json;
 
-struct Outcome {
-  int rc;
-  std::string output;
-};
+using talus::test::Outcome;
+using talus::test::shell;
 
-Outcome run_talus(const std::string& args) {
-  const std::string cmd = std::string(TALUS_BINARY) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf;
-  size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) out.append(buf.data(), n);
-  const int status = pclose(p);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
+Outcome run_talus(const std::string& args) { return shell(std::string(TALUS_BINARY) + " " + args); }
 
 class Validation : public ::testing::Test {
  protected:
