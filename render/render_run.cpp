@@ -106,7 +106,8 @@ nlohmann::json render_run(const std::filesystem::path& run_dir, const nlohmann::
   }
   worker.finish();
   return {{"gl", ctx->kind()}, {"gl_vendor", renderer.vendor()}, {"gl_renderer", renderer.renderer()},
-          {"gl_version", renderer.version()}, {"frames", frames}, {"videos", videos}};
+          {"gl_version", renderer.version()}, {"frames", frames}, {"videos", videos},
+          {"video_camera", s.video.camera}, {"video_format", s.video.format}};
 }
 
 }  // namespace talus::render
