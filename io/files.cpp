@@ -96,27 +96,36 @@ void write_file(const fs::path& path, std::string_view data) {
   // StagedRun::commit syncs the whole file system once before renaming the run into place
 }
 
-std::string read_file(const fs::path& path) {
-  auto fail = [&](int err) -> std::string {
+namespace {
+// reads a file in 64-KiB chunks, handing each to `chunk`; `size_hint` gets the size of a regular
+// file first; a missing, unreadable or directory path throws MissingInputError naming it
+template <class SizeHint, class Chunk>
+void read_chunks(const fs::path& path, SizeHint size_hint, Chunk chunk) {
+  auto fail = [&](int err) {
     throw MissingInputError("cannot read " + path.string() + ": " + std::strerror(err));
   };
   Fd fd(::open(path.c_str(), O_RDONLY | O_CLOEXEC));
-  if (fd.fd < 0) return fail(errno);
+  if (fd.fd < 0) fail(errno);
   struct stat st {};
-  if (::fstat(fd.fd, &st) != 0) return fail(errno);
-  if (S_ISDIR(st.st_mode)) return fail(EISDIR);
-  std::string out;
-  if (S_ISREG(st.st_mode) && st.st_size > 0) out.reserve(static_cast<size_t>(st.st_size));
-  char buf[1 << 16];
+  if (::fstat(fd.fd, &st) != 0) fail(errno);
+  if (S_ISDIR(st.st_mode)) fail(EISDIR);
+  if (S_ISREG(st.st_mode) && st.st_size > 0) size_hint(static_cast<size_t>(st.st_size));
+  std::unique_ptr<char[]> buf(new char[1 << 16]);
   for (;;) {
-    ssize_t n = ::read(fd.fd, buf, sizeof buf);
+    const ssize_t n = ::read(fd.fd, buf.get(), 1 << 16);
     if (n < 0) {
       if (errno == EINTR) continue;
-      return fail(errno);
+      fail(errno);
     }
     if (n == 0) break;
-    out.append(buf, static_cast<size_t>(n));
+    chunk(buf.get(), static_cast<size_t>(n));
   }
+}
+}  // namespace
+
+std::string read_file(const fs::path& path) {
+  std::string out;
+  read_chunks(path, [&](size_t size) { out.reserve(size); }, [&](const char* p, size_t n) { out.append(p, n); });
   return out;
 }
 
@@ -156,25 +165,8 @@ std::string sha256_hex(std::string_view data) {
 }
 
 std::string sha256_file(const fs::path& path) {
-  auto fail = [&](int err) -> std::string {
-    throw MissingInputError("cannot read " + path.string() + ": " + std::strerror(err));
-  };
-  Fd fd(::open(path.c_str(), O_RDONLY | O_CLOEXEC));
-  if (fd.fd < 0) return fail(errno);
-  struct stat st {};
-  if (::fstat(fd.fd, &st) != 0) return fail(errno);
-  if (S_ISDIR(st.st_mode)) return fail(EISDIR);
   Sha256 h;
-  std::unique_ptr<char[]> buf(new char[1 << 16]);
-  for (;;) {
-    ssize_t n = ::read(fd.fd, buf.get(), 1 << 16);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      return fail(errno);
-    }
-    if (n == 0) break;
-    h.update(buf.get(), static_cast<size_t>(n));
-  }
+  read_chunks(path, [](size_t) {}, [&](const char* p, size_t n) { h.update(p, n); });
   return h.hex();
 }
 
