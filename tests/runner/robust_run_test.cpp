@@ -56,9 +56,31 @@ class RobustRun : public ::testing::Test {
   std::string talus(const std::string& args) const {
     return std::string(TALUS_BINARY) + " run " + (dir_ / "exp.json").string() + " --no-render --no-progress " + args;
   }
+  // a complete run in `out` (its file hashes returned), then the experiment made long (5 s reported
+  // every 1e-5 s) so that a second run can be stopped part way
+  std::map<std::string, std::string> previous_run_then_long_experiment(const fs::path& out);
+  // starts `talus run` of the experiment into `out` in a child process (its pid is the program's)
+  pid_t start_run(const fs::path& out) const {
+    const pid_t pid = fork();
+    if (pid == 0) {
+      const std::string cmd = talus("--jobs 2 --out " + out.string()) + " >/dev/null 2>&1";
+      execl("/bin/sh", "sh", "-c", ("exec " + cmd).c_str(), static_cast<char*>(nullptr));
+      _exit(127);
+    }
+    return pid;
+  }
   fs::path dir_;
   json experiment_;
 };
+
+std::map<std::string, std::string> RobustRun::previous_run_then_long_experiment(const fs::path& out) {
+  const Outcome o = shell(talus("--out " + out.string()));
+  EXPECT_EQ(o.rc, 0) << o.output;
+  experiment_["defaults"]["horizon_s"] = 5.0;
+  experiment_["defaults"]["report_step_s"] = 1e-5;
+  write_experiment();
+  return hashes(out);
+}
 
 // all outputs except the files that quote wall-clock times (manifest.json, cost.csv, run.log and
 // the report's statistics table in index.html)
@@ -130,19 +152,11 @@ TEST_F(RobustRun, ASolverFailureFailsOnlyItsCase) {
 
 TEST_F(RobustRun, KilledRunLeavesThePreviousRunUntouched) {
   const fs::path out = dir_ / "run";
-  ASSERT_EQ(shell(talus("--out " + out.string())).rc, 0);
-  const auto before = hashes(out);
-  // a long run (fine reporting step), killed with SIGKILL during the integration and later during the writes
-  experiment_["defaults"]["horizon_s"] = 5.0;
-  experiment_["defaults"]["report_step_s"] = 1e-5;
-  write_experiment();
+  const auto before = previous_run_then_long_experiment(out);
+  ASSERT_FALSE(HasFailure()) << "the first run failed";
+  // the long run, killed with SIGKILL during the integration and later during the writes
   for (int delay_ms : {300, 1500, 3000}) {
-    const pid_t pid = fork();
-    if (pid == 0) {
-      const std::string cmd = talus("--jobs 2 --out " + out.string()) + " >/dev/null 2>&1";
-      execl("/bin/sh", "sh", "-c", ("exec " + cmd).c_str(), static_cast<char*>(nullptr));
-      _exit(127);
-    }
+    const pid_t pid = start_run(out);
     std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms));
     kill(pid, SIGKILL);
     int status = 0;
@@ -163,17 +177,9 @@ TEST_F(RobustRun, KilledRunLeavesThePreviousRunUntouched) {
 
 TEST_F(RobustRun, InterruptStopsCleanly) {
   const fs::path out = dir_ / "run";
-  ASSERT_EQ(shell(talus("--out " + out.string())).rc, 0);
-  const auto before = hashes(out);
-  experiment_["defaults"]["horizon_s"] = 5.0;
-  experiment_["defaults"]["report_step_s"] = 1e-5;
-  write_experiment();
-  const pid_t pid = fork();
-  if (pid == 0) {
-    const std::string cmd = talus("--jobs 2 --out " + out.string()) + " >/dev/null 2>&1";
-    execl("/bin/sh", "sh", "-c", ("exec " + cmd).c_str(), static_cast<char*>(nullptr));
-    _exit(127);
-  }
+  const auto before = previous_run_then_long_experiment(out);
+  ASSERT_FALSE(HasFailure()) << "the first run failed";
+  const pid_t pid = start_run(out);
   std::this_thread::sleep_for(std::chrono::milliseconds(800));
   kill(pid, SIGINT);
   int status = 0;
