@@ -27,8 +27,11 @@ find_package(spdlog REQUIRED)
 find_package(OpenSSL REQUIRED)
 find_package(PkgConfig REQUIRED)
 
-add_compile_definitions(TALUS_VERSION="${PROJECT_VERSION}"
-                        TALUS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_compile_definitions(TALUS_VERSION="${PROJECT_VERSION}")
+# The source folder is known only to the files that include talus_source_dir.h, so that the others
+# compile to the same objects (and hit the compiler cache) whatever folder the tree is checked out in.
+configure_file(${PROJECT_SOURCE_DIR}/scripts/talus_source_dir.h.in ${PROJECT_BINARY_DIR}/generated/talus_source_dir.h @ONLY)
+include_directories(${PROJECT_BINARY_DIR}/generated)
 
 add_subdirectory(core)
 add_subdirectory(io)

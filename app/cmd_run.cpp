@@ -1,5 +1,6 @@
 // talus run / verify: simulate an experiment set into a staged folder, render it, report it,
 // and only then put it in place (docs/LAYOUT.md, README "Nothing lost").
+#include "talus_source_dir.h"
 #include <algorithm>
 #include <cstdio>
 #include <sstream>

@@ -9,6 +9,7 @@
 //   step doubling and Richardson correction, tolerance 1e-12 versus 1e-13.
 // Usage: accuracy_bench [experiment.json]   (default: the source tree's experiments/paper.json)
 // Exit status 1 if a target is missed or a run fails.
+#include "talus_source_dir.h"
 #include <chrono>
 #include <cmath>
 #include <cstdio>

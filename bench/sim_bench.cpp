@@ -2,6 +2,7 @@
 // the median over repetitions of wall and CPU time per case (outputs at the file's reporting step,
 // and integration alone), CVODE's counters, and the cost of one right-hand-side evaluation.
 //   build/bench/sim_bench [EXPERIMENT] [REPETITIONS]
+#include "talus_source_dir.h"
 #include <algorithm>
 #include <chrono>
 #include <cstdio>

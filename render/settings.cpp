@@ -1,3 +1,4 @@
+#include "talus_source_dir.h"
 #include "render/settings.h"
 
 #include <algorithm>
@@ -9,9 +10,6 @@
 #include "render/mesh.h"
 #include "render/scene.h"
 
-#ifndef TALUS_SOURCE_DIR
-#define TALUS_SOURCE_DIR "."
-#endif
 
 namespace talus::render {
 namespace {

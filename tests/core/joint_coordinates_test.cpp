@@ -7,6 +7,7 @@
 //     the classical and the modified joint (free motion);
 //   - the same with the range-of-motion cone and the damper (issue 3), within 1e-6 m;
 //   - the modified joint tends to the classical one as l -> 0 (Cartesian engine).
+#include "talus_source_dir.h"
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
