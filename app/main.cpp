@@ -29,9 +29,6 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     int rc = app.exit(e);
     if (rc == 0) return 0;
-    // talus check documents 2 for usage errors (0 same, 1 differences, 2 usage/unreadable)
-    for (const CLI::App* sub : app.get_subcommands())
-      if (sub->get_name() == "check") return 2;
     return talus::kExitUsage;
   } catch (const talus::Error& e) {
     std::fprintf(stderr, "talus: error: %s\n", e.what());

@@ -1,4 +1,7 @@
-// The comparison of a run folder with a baseline (run_check, see checker.h).
+// The comparison of a run folder with a baseline (run_check, see checker.h): inputs first, then
+// every file through the comparer of its kind (the registry at the end of this file).
+#include <fnmatch.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -13,6 +16,7 @@
 #include "check/image.h"
 #include "check/report.h"
 #include "check/run_folder.h"
+#include "check/table.h"
 #include "io/errors.h"
 
 namespace talus::check {
@@ -21,7 +25,11 @@ using nlohmann::json;
 
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kPi = 3.14159265358979323846;
 const char* const kCounters[] = {"nfe", "nfe_ls", "nsteps", "nje", "netf", "nni", "nncf"};
+// the keys of a manifest case entry that are inputs of the case (the rest are results)
+const char* const kCaseSettings[] = {"horizon_s", "report_step_s", "solver"};
+constexpr size_t kPlotPoints = 400;
 
 std::string num(double x) {
   char b[64];
@@ -38,7 +46,51 @@ std::string pct(double x) {
   std::snprintf(b, sizeof b, "%.2f%%", 100.0 * x);
   return b;
 }
+std::string with_unit(double x, const std::string& unit) { return shortnum(x) + (unit.empty() || unit == "1" ? "" : " " + unit); }
+std::string times_tol(double ratio) { return std::isinf(ratio) ? "tolerance 0" : shortnum(ratio) + "× tolerance"; }
 std::string prefix(const std::string& case_id) { return case_id.empty() ? "run: " : case_id + ": "; }
+std::string value_text(const json& v) { return v.is_null() ? "(none)" : v.dump(); }
+
+bool same_value(const json& a, const json& b) {
+  if (a.is_number() && b.is_number()) {
+    double x = a.get<double>(), y = b.get<double>();
+    return x == y || std::fabs(x - y) <= 1e-12 * std::max(std::fabs(x), std::fabs(y));
+  }
+  return a == b;
+}
+
+// an array of objects that all have a string "name": compared by name, not by position
+bool named_array(const json& v) {
+  if (!v.is_array() || v.empty()) return false;
+  for (const auto& e : v)
+    if (!e.is_object() || !e.contains("name") || !e["name"].is_string()) return false;
+  return true;
+}
+bool disabled(const json& e) { return e.is_object() && e.contains("enabled") && e["enabled"] == false; }
+
+struct Pair {
+  std::string case_id;  // empty for run-level files
+  const CaseEntry* ca = nullptr;
+  const CaseEntry* cb = nullptr;
+  std::string rel_a, rel_b;  // relative to the run and baseline folders
+};
+
+struct Checker;
+using Comparer = void (Checker::*)(const Pair&);
+struct Kind {
+  FileKindInfo info;
+  Comparer compare = nullptr;
+  bool input = false;  // compared before the outputs (model.json)
+};
+const std::vector<Kind>& registry();
+const Kind* find_kind(const std::string& rel, bool in_case) {
+  for (const auto& k : registry()) {
+    if (k.info.in_case != in_case) continue;
+    for (const auto& p : k.info.patterns)
+      if (::fnmatch(p.c_str(), rel.c_str(), 0) == 0) return &k;
+  }
+  return nullptr;
+}
 
 // all the state of one comparison
 struct Checker {
@@ -46,7 +98,8 @@ struct Checker {
   Settings settings;
   RunFolder run, base;
   Result result;
-  fs::path out_dir;  // RUN/check, where image triplets go
+  fs::path out_dir;  // RUN/.check, where image triplets go
+  double run_rtol = 1e-10, run_atol = 1e-10;  // solver tolerances for run-level tables (first baseline case)
 
   Difference& add(std::string severity, std::string kind, std::string case_id, std::string file, std::string message) {
     Difference d;
@@ -60,7 +113,457 @@ struct Checker {
     return result.differences.back();
   }
 
-  // --- manifest ------------------------------------------------------------------------
+  // --- one quantity over the matched instants --------------------------------------------
+  // dev[i] is the deviation at t[i], allowed[i] what the tolerance allows there; a, b the values
+  // when the quantity is a scalar (else empty)
+  void quantity(const std::string& id, const std::string& file, const std::string& name, const std::string& unit,
+                const std::string& cls, double rtol, double atol, const std::vector<double>& t,
+                const std::vector<double>& a, const std::vector<double>& b, const std::vector<double>& dev,
+                const std::vector<double>& allowed, const char* key = "t") {
+    ColumnReport r;
+    r.case_id = id;
+    r.file = file;
+    r.column = name;
+    r.cls = cls;
+    r.unit = unit;
+    r.rtol = rtol;
+    r.atol = atol;
+    r.scalar = !a.empty();
+    r.ratio = -1;
+    for (size_t i = 0; i < dev.size(); ++i) {
+      double d = dev[i];
+      double ratio = std::isnan(d) ? kInf : d == 0 ? 0.0 : (allowed[i] > 0 ? d / allowed[i] : kInf);
+      ++r.compared;
+      if (std::isnan(d) || d > allowed[i]) ++r.violations;
+      if (ratio > r.ratio) {
+        r.ratio = ratio;
+        r.time = t[i];
+        r.a = r.scalar ? a[i] : d;
+        r.b = r.scalar ? b[i] : 0;
+        r.abs_diff = std::isnan(d) ? kInf : d;
+        r.allowed = allowed[i];
+      }
+    }
+    if (r.ratio < 0) r.ratio = 0;
+    r.pass = r.violations == 0;
+    if (!r.pass) {
+      const size_t n = dev.size(), step = std::max<size_t>(1, (n + kPlotPoints - 1) / kPlotPoints);
+      for (size_t i = 0; i < n; i += step) {
+        r.plot_t.push_back(t[i]);
+        r.plot_d.push_back(dev[i]);
+        if (r.scalar) {
+          r.plot_a.push_back(a[i]);
+          r.plot_b.push_back(b[i]);
+        }
+      }
+      std::string at = std::string(key) + "=" + shortnum(r.time);
+      std::string m = file + " " + name + " at " + at + ": ";
+      if (r.scalar) m += "run " + num(r.a) + ", baseline " + num(r.b) + ", ";
+      m += std::string(r.scalar ? "|a-b| " : cls == "orientations" ? "rotation " : "distance ") + with_unit(r.abs_diff, unit) +
+           " = " + times_tol(r.ratio) + " (allowed " + with_unit(r.allowed, unit) + "); " + std::to_string(r.violations) +
+           " of " + std::to_string(r.compared) + " instants outside";
+      auto& d = add("fail", "value", id, file, m);
+      d.column = name;
+      d.unit = unit;
+      d.time = r.time;
+      if (r.scalar) {
+        d.a = r.a;
+        d.b = r.b;
+      }
+      d.abs_diff = r.abs_diff;
+      d.allowed = r.allowed;
+      d.score = r.ratio;
+    }
+    result.columns.push_back(std::move(r));
+  }
+
+  // --- tables with a time column -------------------------------------------------------------
+  static int col(const Csv& c, const std::string& name) {
+    auto it = std::find(c.columns.begin(), c.columns.end(), name);
+    return it == c.columns.end() ? -1 : static_cast<int>(it - c.columns.begin());
+  }
+
+  // pairs of rows with the same instant; instants on one side only are a difference
+  std::vector<std::pair<size_t, size_t>> match_instants(const Csv& A, int ta, const Csv& B, int tb, const std::string& id,
+                                                         const std::string& rel) {
+    auto order = [](const Csv& c, int t) {
+      std::vector<size_t> idx(c.rows.size());
+      std::iota(idx.begin(), idx.end(), size_t{0});
+      std::stable_sort(idx.begin(), idx.end(), [&](size_t i, size_t j) { return c.rows[i][t] < c.rows[j][t]; });
+      return idx;
+    };
+    std::vector<size_t> ia = order(A, ta), ib = order(B, tb);
+    std::vector<std::pair<size_t, size_t>> pairs;
+    long long only_a = 0, only_b = 0;
+    double first_a = 0, first_b = 0;
+    size_t i = 0, j = 0;
+    while (i < ia.size() || j < ib.size()) {
+      if (i < ia.size() && j < ib.size()) {
+        double x = A.rows[ia[i]][ta], y = B.rows[ib[j]][tb];
+        if (std::fabs(x - y) <= settings.time_match) {
+          pairs.emplace_back(ia[i++], ib[j++]);
+          continue;
+        }
+        if (x < y) {
+          if (only_a++ == 0) first_a = x;
+          ++i;
+        } else {
+          if (only_b++ == 0) first_b = y;
+          ++j;
+        }
+      } else if (i < ia.size()) {
+        if (only_a++ == 0) first_a = A.rows[ia[i]][ta];
+        ++i;
+      } else {
+        if (only_b++ == 0) first_b = B.rows[ib[j]][tb];
+        ++j;
+      }
+    }
+    if (only_a || only_b) {
+      std::string m = rel + ": reporting instants differ:";
+      if (only_b) m += " " + std::to_string(only_b) + " only in the baseline (first t=" + shortnum(first_b) + ")";
+      if (only_a) m += std::string(only_b ? ";" : "") + " " + std::to_string(only_a) + " only in the run (first t=" + shortnum(first_a) + ")";
+      auto& d = add("fail", "instants", id, rel, m);
+      d.column = "t";
+      d.time = only_b ? first_b : first_a;
+    }
+    return pairs;
+  }
+
+  void columns_present(const Csv& A, const Csv& B, const std::string& id, const std::string& rel) {
+    for (const auto& c : B.columns)
+      if (col(A, c) < 0) add("fail", "missing_column", id, rel, rel + ": column " + c + " missing in the run").column = c;
+    for (const auto& c : A.columns)
+      if (col(B, c) < 0) add("fail", "extra_column", id, rel, rel + ": column " + c + " not in the baseline").column = c;
+  }
+
+  // every column of B (but the time column and `skip`) against the same-named column of A
+  void compare_scalar_columns(const Csv& A, int ta, const Csv& B, int tb, const std::vector<std::pair<size_t, size_t>>& pairs,
+                              const Pair& p, const std::set<std::string>& skip) {
+    std::vector<double> t;
+    for (const auto& pr : pairs) t.push_back(B.rows[pr.second][tb]);
+    for (size_t cbi = 0; cbi < B.columns.size(); ++cbi) {
+      const std::string& name = B.columns[cbi];
+      if (static_cast<int>(cbi) == tb || skip.count(name)) continue;
+      const int cai = col(A, name);
+      if (cai < 0) continue;
+      Tolerance tol = tolerance_for(settings, name, p.cb->solver_rtol, p.cb->solver_atol);
+      std::vector<double> a, b, dev, allowed;
+      for (const auto& [pa, pb] : pairs) {
+        double x = A.rows[pa][cai], y = B.rows[pb][cbi];
+        a.push_back(x);
+        b.push_back(y);
+        double d = (std::isnan(x) && std::isnan(y)) ? 0.0 : std::fabs(x - y);
+        dev.push_back(d);
+        allowed.push_back(tol.atol + tol.rtol * std::fabs(y));
+      }
+      quantity(p.case_id, p.rel_a, name, unit_of(name), tol.cls, tol.rtol, tol.atol, t, a, b, dev, allowed, ta >= 0 && A.columns[ta] == "time" ? "time" : "t");
+    }
+  }
+
+  Csv load_series(const fs::path& path, const std::string& time_col, int& t) {
+    Csv c = load_csv(path);
+    t = col(c, time_col);
+    if (t < 0) throw ConfigError(path.string() + ":1: no \"" + time_col + "\" column");
+    return c;
+  }
+
+  void compare_timeseries(const Pair& p) {
+    int ta = 0, tb = 0;
+    Csv A = load_series(run.root / p.rel_a, "t", ta), B = load_series(base.root / p.rel_b, "t", tb);
+    columns_present(A, B, p.case_id, p.rel_a);
+    compare_scalar_columns(A, ta, B, tb, match_instants(A, ta, B, tb, p.case_id, p.rel_a), p, {});
+  }
+
+  // poses.csv: `<name>.x,.y,.z` triples by distance, `<name>.e0..e3` by rotation angle, the rest as scalars
+  void compare_poses(const Pair& p) {
+    int ta = 0, tb = 0;
+    Csv A = load_series(run.root / p.rel_a, "t", ta), B = load_series(base.root / p.rel_b, "t", tb);
+    columns_present(A, B, p.case_id, p.rel_a);
+    auto pairs = match_instants(A, ta, B, tb, p.case_id, p.rel_a);
+    std::vector<double> t;
+    for (const auto& pr : pairs) t.push_back(B.rows[pr.second][tb]);
+    auto both = [&](const std::string& c) { return col(A, c) >= 0 && col(B, c) >= 0; };
+    std::set<std::string> grouped;
+    const Tolerance pos = tolerance_for(settings, "x", p.cb->solver_rtol, p.cb->solver_atol);
+    const double len_atol = settings.pose_length_atol.value_or(pos.atol);
+    const double len_rtol = settings.pose_length_rtol.value_or(pos.rtol);
+    const double ang_atol_deg =
+        settings.pose_angle_atol_deg.value_or(std::max(settings.solver_factor * p.cb->solver_atol, settings.atol_floor) * 180.0 / kPi);
+    for (const auto& name : B.columns) {
+      if (name.size() > 2 && name.compare(name.size() - 2, 2, ".x") == 0) {
+        const std::string pre = name.substr(0, name.size() - 2);
+        const std::string cs[3] = {pre + ".x", pre + ".y", pre + ".z"};
+        if (!both(cs[0]) || !both(cs[1]) || !both(cs[2])) continue;
+        std::vector<double> dev, allowed;
+        for (const auto& [ra, rb] : pairs) {
+          double d2 = 0, n2 = 0;
+          for (const auto& c : cs) {
+            const double x = A.rows[ra][col(A, c)], y = B.rows[rb][col(B, c)];
+            d2 += (x - y) * (x - y);
+            n2 += y * y;
+          }
+          dev.push_back(std::sqrt(d2));
+          allowed.push_back(len_atol + len_rtol * std::sqrt(n2));
+        }
+        quantity(p.case_id, p.rel_a, pre + " position", "m", "positions", len_rtol, len_atol, t, {}, {}, dev, allowed);
+        grouped.insert(cs, cs + 3);
+      } else if (name.size() > 3 && name.compare(name.size() - 3, 3, ".e0") == 0) {
+        const std::string pre = name.substr(0, name.size() - 3);
+        const std::string cs[4] = {pre + ".e0", pre + ".e1", pre + ".e2", pre + ".e3"};
+        if (!both(cs[0]) || !both(cs[1]) || !both(cs[2]) || !both(cs[3])) continue;
+        std::vector<double> dev, allowed;
+        for (const auto& [ra, rb] : pairs) {
+          double qa[4], qb[4];
+          for (int k = 0; k < 4; ++k) {
+            qa[k] = A.rows[ra][col(A, cs[k])];
+            qb[k] = B.rows[rb][col(B, cs[k])];
+          }
+          // relative rotation conj(qb) * qa; its angle 2 atan2(|v|, |w|) is accurate for small angles
+          const double w = qb[0] * qa[0] + qb[1] * qa[1] + qb[2] * qa[2] + qb[3] * qa[3];
+          const double v[3] = {qb[0] * qa[1] - qa[0] * qb[1] - (qb[2] * qa[3] - qb[3] * qa[2]),
+                               qb[0] * qa[2] - qa[0] * qb[2] - (qb[3] * qa[1] - qb[1] * qa[3]),
+                               qb[0] * qa[3] - qa[0] * qb[3] - (qb[1] * qa[2] - qb[2] * qa[1])};
+          const double vn = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+          dev.push_back(2.0 * std::atan2(vn, std::fabs(w)) * 180.0 / kPi);
+          allowed.push_back(ang_atol_deg);
+        }
+        quantity(p.case_id, p.rel_a, pre + " orientation", "deg", "orientations", 0, ang_atol_deg, t, {}, {}, dev, allowed);
+        grouped.insert(cs, cs + 4);
+      }
+    }
+    compare_scalar_columns(A, ta, B, tb, pairs, p, grouped);
+  }
+
+  // OpenSim storage / motion: the header lines (before `endheader`) and then the columns by name
+  void compare_opensim(const Pair& p) {
+    auto split = [](const fs::path& path, std::vector<std::string>& header, std::string& body) {
+      const std::string text = read_text(path);
+      size_t pos = 0;
+      bool ended = false;
+      while (pos < text.size()) {
+        size_t e = text.find('\n', pos);
+        if (e == std::string::npos) e = text.size();
+        std::string line = text.substr(pos, e - pos);
+        if (!line.empty() && line.back() == '\r') line.pop_back();
+        pos = e + 1;
+        if (line == "endheader") {
+          ended = true;
+          break;
+        }
+        header.push_back(line);
+      }
+      if (!ended) throw ConfigError(path.string() + ": no \"endheader\" line (not an OpenSim storage file)");
+      body = text.substr(std::min(pos, text.size()));
+      std::replace(body.begin(), body.end(), '\t', ',');
+    };
+    std::vector<std::string> ha, hb;
+    std::string ba, bb;
+    split(run.root / p.rel_a, ha, ba);
+    split(base.root / p.rel_b, hb, bb);
+    auto key_of = [](const std::string& line) { return line.substr(0, line.find('=')); };
+    std::map<std::string, std::string> ma, mb;
+    std::vector<std::string> order;
+    for (const auto& l : hb) {
+      if (!mb.count(key_of(l))) order.push_back(key_of(l));
+      mb[key_of(l)] = l;
+    }
+    for (const auto& l : ha) {
+      if (!mb.count(key_of(l)) && !ma.count(key_of(l))) order.push_back(key_of(l));
+      ma[key_of(l)] = l;
+    }
+    for (const auto& k : order) {
+      auto ia = ma.find(k), ib = mb.find(k);
+      if (ia != ma.end() && ib != mb.end() && ia->second == ib->second) continue;
+      auto& d = add("fail", "header", p.case_id, p.rel_a,
+                    p.rel_a + " header " + k + ": run \"" + (ia == ma.end() ? "(none)" : ia->second) + "\", baseline \"" +
+                        (ib == mb.end() ? "(none)" : ib->second) + "\"");
+      d.column = k;
+      d.old_value = ib == mb.end() ? json() : json(ib->second);
+      d.new_value = ia == ma.end() ? json() : json(ia->second);
+    }
+    Csv A = io::parse_csv(ba, (run.root / p.rel_a).string()), B = io::parse_csv(bb, (base.root / p.rel_b).string());
+    const int ta = col(A, "time"), tb = col(B, "time");
+    if (ta < 0) throw ConfigError((run.root / p.rel_a).string() + ": no \"time\" column after endheader");
+    if (tb < 0) throw ConfigError((base.root / p.rel_b).string() + ": no \"time\" column after endheader");
+    columns_present(A, B, p.case_id, p.rel_a);
+    compare_scalar_columns(A, ta, B, tb, match_instants(A, ta, B, tb, p.case_id, p.rel_a), p, {});
+  }
+
+  // --- claims / findings: lists of objects with an "id"; verdicts exactly, numbers with tolerance ----
+  void compare_json_values(const json& a, const json& b, const std::string& path, const std::string& file,
+                           const std::string& id, const std::string& leaf) {
+    if (a.is_number() && b.is_number()) {
+      const double x = a.get<double>(), y = b.get<double>();
+      const double allowed = settings.claims_atol + settings.claims_rtol * std::fabs(y);
+      const double d = std::fabs(x - y);
+      if (d > allowed) {
+        auto& e = add("fail", "claim", id, file,
+                      file + " " + path + ": run " + num(x) + ", baseline " + num(y) + ", |a-b| " + shortnum(d) + " = " +
+                          times_tol(allowed > 0 ? d / allowed : kInf) + " (claims rtol " + shortnum(settings.claims_rtol) +
+                          ", atol " + shortnum(settings.claims_atol) + ")");
+        e.column = path;
+        e.a = x;
+        e.b = y;
+        e.abs_diff = d;
+        e.allowed = allowed;
+        e.score = allowed > 0 ? d / allowed : kInf;
+        e.old_value = b;
+        e.new_value = a;
+      }
+      return;
+    }
+    if (a.is_object() && b.is_object()) {
+      std::set<std::string> keys;
+      for (auto it = b.begin(); it != b.end(); ++it) keys.insert(it.key());
+      for (auto it = a.begin(); it != a.end(); ++it) keys.insert(it.key());
+      for (const auto& k : keys) {
+        const json& va = a.contains(k) ? a[k] : json();
+        const json& vb = b.contains(k) ? b[k] : json();
+        compare_json_values(va, vb, path + "/" + k, file, id, k);
+      }
+      return;
+    }
+    if (a.is_array() && b.is_array() && a.size() == b.size()) {
+      for (size_t i = 0; i < a.size(); ++i) compare_json_values(a[i], b[i], path + "/" + std::to_string(i), file, id, leaf);
+      return;
+    }
+    if (a == b) return;
+    // a verdict, status or flag decides; other text (statements, details) is a note
+    const bool decides = leaf == "verdict" || leaf == "status" || leaf == "result" || leaf == "pass" || leaf == "passed" ||
+                         a.is_boolean() || b.is_boolean() || a.type() != b.type();
+    const bool text = a.is_string() && b.is_string() && !decides;
+    auto& e = add(text ? "info" : "fail", "claim", id, file,
+                  file + " " + path + ": run " + value_text(a) + ", baseline " + value_text(b));
+    e.column = path;
+    e.old_value = b;
+    e.new_value = a;
+  }
+
+  void compare_claims(const Pair& p) {
+    const Json a = load_json(run.root / p.rel_a), b = load_json(base.root / p.rel_b);
+    // a top-level list of objects with "id" is matched by id; anything else by position/key
+    auto by_id = [](const json& v) {
+      std::map<std::string, const json*> m;
+      if (!v.is_array()) return m;
+      for (const auto& e : v)
+        if (e.is_object() && e.contains("id") && (e["id"].is_string() || e["id"].is_number_integer()))
+          m[e["id"].is_string() ? e["id"].get<std::string>() : "#" + e["id"].dump()] = &e;
+      return m;
+    };
+    if (!a.root.is_object() || !b.root.is_object()) {
+      compare_json_values(a.root, b.root, "", p.rel_a, p.case_id, "");
+      return;
+    }
+    std::set<std::string> keys;
+    for (auto it = b.root.begin(); it != b.root.end(); ++it) keys.insert(it.key());
+    for (auto it = a.root.begin(); it != a.root.end(); ++it) keys.insert(it.key());
+    for (const auto& k : keys) {
+      const json& va = a.root.contains(k) ? a.root[k] : json();
+      const json& vb = b.root.contains(k) ? b.root[k] : json();
+      auto ma = by_id(va), mb = by_id(vb);
+      if (mb.empty() || ma.size() != (va.is_array() ? va.size() : 0) || mb.size() != vb.size()) {
+        compare_json_values(va, vb, "/" + k, p.rel_a, p.case_id, k);
+        continue;
+      }
+      for (const auto& [cid, eb] : mb) {
+        auto it = ma.find(cid);
+        if (it == ma.end()) {
+          auto& e = add("fail", "claim", p.case_id, p.rel_a, p.rel_a + " " + k + " " + cid + ": missing in the run");
+          e.column = cid;
+          continue;
+        }
+        compare_json_values(*it->second, *eb, cid, p.rel_a, p.case_id, "");
+      }
+      for (const auto& [cid, ea] : ma)
+        if (!mb.count(cid)) add("fail", "claim", p.case_id, p.rel_a, p.rel_a + " " + k + " " + cid + ": not in the baseline").column = cid;
+    }
+  }
+
+  // --- keyed tidy tables (sweep.csv, figure data): rows by key, cells by column ----------------
+  void compare_table(const Pair& p) {
+    const TextTable A = parse_text_csv(read_text(run.root / p.rel_a), (run.root / p.rel_a).string());
+    const TextTable B = parse_text_csv(read_text(base.root / p.rel_b), (base.root / p.rel_b).string());
+    for (const auto& c : B.columns)
+      if (A.column(c) < 0) add("fail", "missing_column", p.case_id, p.rel_a, p.rel_a + ": column " + c + " missing in the run").column = c;
+    for (const auto& c : A.columns)
+      if (B.column(c) < 0) add("fail", "extra_column", p.case_id, p.rel_a, p.rel_a + ": column " + c + " not in the baseline").column = c;
+    const std::vector<std::string> key = table_key(B);
+    auto keyed = [&](const TextTable& t) {
+      std::map<std::string, size_t> m;
+      for (size_t i = 0; i < t.rows.size(); ++i) m.emplace(row_key(t, i, key), i);
+      return m;
+    };
+    auto ka = keyed(A), kb = keyed(B);
+    std::string key_name;
+    for (const auto& k : key) key_name += (key_name.empty() ? "" : ",") + k;
+    if (key_name.empty()) key_name = "row";
+    for (const auto& [k, i] : kb)
+      if (!ka.count(k)) add("fail", "row", p.case_id, p.rel_a, p.rel_a + " " + key_name + " " + k + ": row missing in the run").column = k;
+    for (const auto& [k, i] : ka)
+      if (!kb.count(k)) add("fail", "row", p.case_id, p.rel_a, p.rel_a + " " + key_name + " " + k + ": row not in the baseline").column = k;
+    for (size_t cb = 0; cb < B.columns.size(); ++cb) {
+      const std::string& name = B.columns[cb];
+      const int ca = A.column(name);
+      if (ca < 0 || std::find(key.begin(), key.end(), name) != key.end()) continue;
+      const Tolerance tol = tolerance_for(settings, name, run_rtol, run_atol);
+      const std::string unit = unit_of(name);
+      double worst = -1;
+      Difference d;
+      long long bad = 0;
+      for (const auto& [k, ib] : kb) {
+        auto it = ka.find(k);
+        if (it == ka.end()) continue;
+        const std::string& sa = A.rows[it->second][static_cast<size_t>(ca)];
+        const std::string& sb = B.rows[ib][cb];
+        double x = 0, y = 0;
+        const bool na = parse_number(sa, x), nb = parse_number(sb, y);
+        double ratio = 0, dev = 0, allowed = 0;
+        if (na && nb && std::isnan(x) && std::isnan(y)) {
+          continue;  // "nan" on both sides: the same
+        } else if (na && nb) {
+          dev = std::fabs(x - y);
+          allowed = tol.atol + tol.rtol * std::fabs(y);
+          ratio = std::isnan(dev) ? kInf : dev == 0 ? 0 : allowed > 0 ? dev / allowed : kInf;
+          if (!(dev <= allowed)) ++bad;
+        } else if (sa != sb) {
+          ratio = kInf;
+          ++bad;
+        }
+        if (ratio > worst && ratio > 1) {
+          worst = ratio;
+          d = Difference{};
+          d.message = p.rel_a + " " + key_name + " " + k + " column " + name + ": run " + (sa.empty() ? "(empty)" : sa) +
+                      ", baseline " + (sb.empty() ? "(empty)" : sb);
+          if (na && nb) {
+            d.message += ", |a-b| " + with_unit(dev, unit) + " = " + times_tol(ratio) + " (allowed " + with_unit(allowed, unit) + ")";
+            d.a = x;
+            d.b = y;
+            d.abs_diff = dev;
+            d.allowed = allowed;
+          }
+          d.old_value = sb;
+          d.new_value = sa;
+          d.score = ratio;
+        }
+      }
+      if (bad) {
+        auto& e = add("fail", "value", p.case_id, p.rel_a, d.message + "; " + std::to_string(bad) + " of " +
+                                                              std::to_string(kb.size()) + " rows outside");
+        e.column = name;
+        e.unit = unit;
+        e.a = d.a;
+        e.b = d.b;
+        e.abs_diff = d.abs_diff;
+        e.allowed = d.allowed;
+        e.old_value = d.old_value;
+        e.new_value = d.new_value;
+        e.score = d.score;
+      }
+    }
+  }
+
+  // --- the manifest: status and counters of every case, cost entries, versions (notes) -----------
   void compare_counters(const json& a, const json& b, const std::string& case_id, const std::string& where,
                         const char* kind) {
     // the named counters first, then any other numeric counter of either side (bad_states, ...)
@@ -108,41 +611,47 @@ struct Checker {
     return c;
   }
 
-  void compare_cost() {
+  void compare_manifest(const Pair&) {
+    // cost entries, attributed to their case when there is one
     auto entries = [](const json& m) {
-      std::vector<std::pair<std::string, const json*>> out;
+      std::vector<std::tuple<std::string, std::string, const json*>> out;  // key, case id, entry
       if (!m.contains("cost") || !m["cost"].is_array()) return out;
       for (const auto& e : m["cost"]) {
         if (!e.is_object()) continue;
-        std::string key = e.value("study", std::string("?")) + "/" + e.value("case", std::string("?"));
+        std::string id = e.value("study", std::string("?")) + "/" + e.value("case", std::string("?"));
+        std::string key = id;
         if (e.contains("horizon_s") && e["horizon_s"].is_number()) key += " horizon " + shortnum(e["horizon_s"].get<double>()) + " s";
-        out.emplace_back(key, &e);
+        out.emplace_back(key, id, &e);
       }
       return out;
     };
     auto ea = entries(run.manifest.root), eb = entries(base.manifest.root);
-    std::map<std::string, const json*> ma(ea.begin(), ea.end()), mb(eb.begin(), eb.end());
-    for (const auto& [key, e] : eb) {
+    std::map<std::string, const json*> ma, mb;
+    for (const auto& [k, id, e] : ea) ma[k] = e;
+    for (const auto& [k, id, e] : eb) mb[k] = e;
+    auto owner = [&](const std::string& id) { return base.find(id) || run.find(id) ? id : std::string(); };
+    for (const auto& [key, id, e] : eb) {
       auto it = ma.find(key);
       if (it == ma.end()) {
-        add("fail", "cost", "", "manifest.json", "manifest.json cost entry " + key + ": missing in the run");
+        add("fail", "cost", owner(id), "manifest.json", "manifest.json cost entry " + key + ": missing in the run");
         continue;
       }
-      compare_counters(counters_of(*it->second), counters_of(*e), "", "cost[" + key + "]", "cost");
+      compare_counters(counters_of(*it->second), counters_of(*e), owner(id), "cost[" + key + "]", "cost");
     }
-    for (const auto& [key, e] : ea)
-      if (!mb.count(key)) add("fail", "cost", "", "manifest.json", "manifest.json cost entry " + key + ": not in the baseline");
-  }
+    for (const auto& [key, id, e] : ea)
+      if (!mb.count(key)) add("fail", "cost", owner(id), "manifest.json", "manifest.json cost entry " + key + ": not in the baseline");
 
-  void compare_manifest_info() {
     const json& a = run.manifest.root;
     const json& b = base.manifest.root;
     auto info = [&](const json::json_pointer& p, const std::string& what) {
       json va = a.contains(p) ? a[p] : json(), vb = b.contains(p) ? b[p] : json();
-      if (va != vb)
-        add("info", "manifest", "", "manifest.json",
-            "manifest.json " + p.to_string() + " (" + what + "): run " + va.dump() + ", baseline " + vb.dump()).column =
-            p.to_string();
+      if (va != vb) {
+        auto& d = add("info", "manifest", "", "manifest.json",
+                      "manifest.json " + p.to_string() + " (" + what + "): run " + va.dump() + ", baseline " + vb.dump());
+        d.column = p.to_string();
+        d.old_value = vb;
+        d.new_value = va;
+      }
     };
     info(json::json_pointer("/program/version"), "program version");
     info(json::json_pointer("/experiment/sha256"), "experiment file");
@@ -155,165 +664,77 @@ struct Checker {
     for (const char* k : {"gl_vendor", "gl_renderer", "gl_version"}) info(json::json_pointer("/render") / k, "renderer");
   }
 
-  // --- time series -----------------------------------------------------------------------
-  void compare_timeseries(const CaseEntry& ca, const CaseEntry& cb, const std::string& rel_a, const std::string& rel_b) {
-    Csv A = load_csv(run.root / rel_a);
-    Csv B = load_csv(base.root / rel_b);
-    auto col = [](const Csv& c, const std::string& name) {
-      auto it = std::find(c.columns.begin(), c.columns.end(), name);
-      return it == c.columns.end() ? -1 : static_cast<int>(it - c.columns.begin());
+  // --- inputs: the resolved model and the settings of a case -------------------------------------
+  // differences between two input documents, as "path: old -> new"; arrays of named objects are
+  // matched by name; an element disabled on both sides (or on the only side that has it) is ignored
+  void input_diff(const json& a, const json& b, const std::string& path, const std::string& id, const std::string& file) {
+    auto change = [&](const json& old_v, const json& new_v, const std::string& p) {
+      auto& d = add("fail", "input", id, file, "input " + p + ": " + value_text(old_v) + " -> " + value_text(new_v));
+      d.column = p;
+      d.old_value = old_v;
+      d.new_value = new_v;
+      if (old_v.is_number() && new_v.is_number()) {
+        d.b = old_v.get<double>();
+        d.a = new_v.get<double>();
+      }
     };
-    const int ta = col(A, "t"), tb = col(B, "t");
-    if (ta < 0) throw ConfigError((run.root / rel_a).string() + ":1: no \"t\" column");
-    if (tb < 0) throw ConfigError((base.root / rel_b).string() + ":1: no \"t\" column");
-    const std::string id = ca.id;
-    for (const auto& c : B.columns)
-      if (col(A, c) < 0) add("fail", "missing_column", id, rel_a, rel_a + ": column " + c + " missing in the run").column = c;
-    for (const auto& c : A.columns)
-      if (col(B, c) < 0) add("fail", "extra_column", id, rel_a, rel_a + ": column " + c + " not in the baseline").column = c;
-
-    // match the reporting instants
-    auto order = [](const Csv& c, int t) {
-      std::vector<size_t> idx(c.rows.size());
-      std::iota(idx.begin(), idx.end(), size_t{0});
-      std::stable_sort(idx.begin(), idx.end(), [&](size_t i, size_t j) { return c.rows[i][t] < c.rows[j][t]; });
-      return idx;
-    };
-    std::vector<size_t> ia = order(A, ta), ib = order(B, tb);
-    std::vector<std::pair<size_t, size_t>> pairs;
-    long long only_a = 0, only_b = 0;
-    double first_a = 0, first_b = 0;
-    size_t i = 0, j = 0;
-    while (i < ia.size() || j < ib.size()) {
-      if (i < ia.size() && j < ib.size()) {
-        double x = A.rows[ia[i]][ta], y = B.rows[ib[j]][tb];
-        if (std::fabs(x - y) <= settings.time_match) {
-          pairs.emplace_back(ia[i++], ib[j++]);
-          continue;
-        }
-        if (x < y) {
-          if (only_a++ == 0) first_a = x;
-          ++i;
-        } else {
-          if (only_b++ == 0) first_b = y;
-          ++j;
-        }
-      } else if (i < ia.size()) {
-        if (only_a++ == 0) first_a = A.rows[ia[i]][ta];
-        ++i;
-      } else {
-        if (only_b++ == 0) first_b = B.rows[ib[j]][tb];
-        ++j;
-      }
-    }
-    if (only_a || only_b) {
-      std::string m = rel_a + ": reporting instants differ:";
-      if (only_b) m += " " + std::to_string(only_b) + " only in the baseline (first t=" + shortnum(first_b) + ")";
-      if (only_a) m += std::string(only_b ? ";" : "") + " " + std::to_string(only_a) + " only in the run (first t=" + shortnum(first_a) + ")";
-      auto& d = add("fail", "instants", id, rel_a, m);
-      d.column = "t";
-      d.time = only_b ? first_b : first_a;
-    }
-
-    for (size_t cbi = 0; cbi < B.columns.size(); ++cbi) {
-      const std::string& name = B.columns[cbi];
-      if (static_cast<int>(cbi) == tb) continue;
-      const int cai = col(A, name);
-      if (cai < 0) continue;
-      Tolerance tol = tolerance_for(settings, name, cb.solver_rtol, cb.solver_atol);
-      ColumnReport r;
-      r.case_id = id;
-      r.file = rel_a;
-      r.column = name;
-      r.cls = tol.cls;
-      r.rtol = tol.rtol;
-      r.atol = tol.atol;
-      r.ratio = -1;
-      for (const auto& [pa, pb] : pairs) {
-        double a = A.rows[pa][cai], b = B.rows[pb][cbi];
-        double allowed = tol.atol + tol.rtol * std::fabs(b);
-        double d = std::fabs(a - b);
-        double ratio;
-        if (std::isnan(a) || std::isnan(b)) {
-          ratio = (std::isnan(a) && std::isnan(b)) ? 0.0 : kInf;
-          d = ratio == 0 ? 0.0 : kInf;
-        } else {
-          ratio = d == 0 ? 0.0 : (allowed > 0 ? d / allowed : kInf);
-        }
-        ++r.compared;
-        if (d > allowed) ++r.violations;
-        if (ratio > r.ratio) {
-          r.ratio = ratio;
-          r.time = B.rows[pb][tb];
-          r.a = a;
-          r.b = b;
-          r.abs_diff = d;
-          r.allowed = allowed;
-        }
-      }
-      if (r.ratio < 0) r.ratio = 0;
-      r.pass = r.violations == 0;
-      if (!r.pass) {
-        auto& d = add("fail", "value", id, rel_a,
-                      rel_a + " column " + name + " at t=" + shortnum(r.time) + ": run " + num(r.a) + ", baseline " +
-                          num(r.b) + ", |a-b| " + shortnum(r.abs_diff) + " > allowed " + shortnum(r.allowed) + " (rtol " +
-                          shortnum(r.rtol) + ", atol " + shortnum(r.atol) + "); " + std::to_string(r.violations) + " of " +
-                          std::to_string(r.compared) + " instants outside");
-        d.column = name;
-        d.time = r.time;
-        d.a = r.a;
-        d.b = r.b;
-        d.abs_diff = r.abs_diff;
-        d.allowed = r.allowed;
-        d.score = r.ratio;
-      }
-      result.columns.push_back(std::move(r));
-    }
-  }
-
-  // --- model.json ----------------------------------------------------------------------------
-  static void json_diff(const json& a, const json& b, const std::string& ptr, std::vector<std::string>& out) {
-    if (out.size() >= 5) return;
     if (a.is_number() && b.is_number()) {
-      double x = a.get<double>(), y = b.get<double>();
-      if (!(std::fabs(x - y) <= 1e-12 * std::max(std::fabs(x), std::fabs(y)))) out.push_back(ptr.empty() ? "/" : ptr);
+      if (!same_value(a, b)) change(b, a, path);
       return;
     }
-    if (a.type() != b.type()) {
-      out.push_back(ptr.empty() ? "/" : ptr);
-      return;
-    }
-    if (a.is_object()) {
+    if (a.is_object() && b.is_object()) {
       std::set<std::string> keys;
-      for (auto it = a.begin(); it != a.end(); ++it) keys.insert(it.key());
       for (auto it = b.begin(); it != b.end(); ++it) keys.insert(it.key());
+      for (auto it = a.begin(); it != a.end(); ++it) keys.insert(it.key());
       for (const auto& k : keys) {
-        std::string p = ptr + "/" + k;
-        if (!a.contains(k) || !b.contains(k)) {
-          if (out.size() < 5) out.push_back(p);
-        } else {
-          json_diff(a[k], b[k], p, out);
-        }
+        if (!a.contains(k)) change(b[k], json(), path + "/" + k);
+        else if (!b.contains(k)) change(json(), a[k], path + "/" + k);
+        else input_diff(a[k], b[k], path + "/" + k, id, file);
       }
-    } else if (a.is_array()) {
-      if (a.size() != b.size()) {
-        out.push_back((ptr.empty() ? "" : ptr) + " (length " + std::to_string(a.size()) + " vs " + std::to_string(b.size()) + ")");
-        return;
-      }
-      for (size_t i = 0; i < a.size(); ++i) json_diff(a[i], b[i], ptr + "/" + std::to_string(i), out);
-    } else if (a != b) {
-      out.push_back(ptr.empty() ? "/" : ptr);
+      return;
     }
+    if (named_array(a) && named_array(b)) {
+      std::map<std::string, const json*> ma, mb;
+      std::vector<std::string> order;
+      for (const auto& e : b) {
+        mb[e["name"].get<std::string>()] = &e;
+        order.push_back(e["name"].get<std::string>());
+      }
+      for (const auto& e : a) {
+        if (!mb.count(e["name"].get<std::string>())) order.push_back(e["name"].get<std::string>());
+        ma[e["name"].get<std::string>()] = &e;
+      }
+      for (const auto& n : order) {
+        const json* ea = ma.count(n) ? ma[n] : nullptr;
+        const json* eb = mb.count(n) ? mb[n] : nullptr;
+        if ((!ea || disabled(*ea)) && (!eb || disabled(*eb))) continue;  // off in this case on both sides
+        if (!ea) change(*eb, json(), path + "/" + n);
+        else if (!eb) change(json(), *ea, path + "/" + n);
+        else input_diff(*ea, *eb, path + "/" + n, id, file);
+      }
+      return;
+    }
+    if (a.is_array() && b.is_array() && a.size() == b.size()) {
+      for (size_t i = 0; i < a.size(); ++i) input_diff(a[i], b[i], path + "/" + std::to_string(i), id, file);
+      return;
+    }
+    if (a != b) change(b, a, path);
   }
 
-  void compare_model(const std::string& id, const std::string& rel_a, const std::string& rel_b) {
-    Json a = load_json(run.root / rel_a), b = load_json(base.root / rel_b);
-    std::vector<std::string> where;
-    json_diff(a.root, b.root, "", where);
-    if (where.empty()) return;
-    std::string list;
-    for (const auto& w : where) list += (list.empty() ? "" : ", ") + w;
-    add("fail", "model", id, rel_a, rel_a + ": the resolved model differs at " + list).column = where.front();
+  void compare_model(const Pair& p) {
+    const Json a = load_json(run.root / p.rel_a), b = load_json(base.root / p.rel_b);
+    input_diff(a.root, b.root, "model", p.case_id, p.rel_a);
+  }
+
+  void compare_settings(const CaseEntry& ca, const CaseEntry& cb) {
+    json sa = json::object(), sb = json::object();
+    for (const char* k : kCaseSettings) {
+      if (ca.entry.contains(k)) sa[k] = ca.entry[k];
+      if (cb.entry.contains(k)) sb[k] = cb.entry[k];
+    }
+    if (run.manifest.root.contains("render_settings")) sa["render"] = run.manifest.root["render_settings"];
+    if (base.manifest.root.contains("render_settings")) sb["render"] = base.manifest.root["render_settings"];
+    input_diff(sa, sb, "settings", ca.id, "manifest.json");
   }
 
   // --- images ----------------------------------------------------------------------------------
@@ -343,6 +764,7 @@ struct Checker {
                      "/255 (fail above " + pct(settings.max_bad_fraction) + "), max channel difference " +
                      std::to_string(s.max_channel_diff) + "/255");
       }
+      d->column = frame < 0 ? "pixels" : "frame " + std::to_string(frame);
       d->bad_pixels = s.bad;
       d->total_pixels = s.total;
       if (frame >= 0) d->frame = frame;
@@ -359,10 +781,10 @@ struct Checker {
         fs::path dst = out_dir / stem;
         fs::create_directories(dst.parent_path());
         auto write = [&](const Image& img, const char* suffix) {
-          fs::path p = dst;
-          p += suffix;
-          write_text(p, encode_png(img));
-          return p.lexically_relative(run.root).generic_string();
+          fs::path pth = dst;
+          pth += suffix;
+          write_text(pth, encode_png(img));
+          return pth.lexically_relative(out_dir).generic_string();
         };
         r.actual = write(a, "-actual.png");
         r.expected = write(b, "-expected.png");
@@ -372,12 +794,15 @@ struct Checker {
     result.images.push_back(std::move(r));
   }
 
-  void compare_video(const std::string& id, const std::string& rel_a, const std::string& rel_b) {
-    const fs::path pa = run.root / rel_a, pb = base.root / rel_b;
+  void compare_png(const Pair& p) { compare_image(p.case_id, p.rel_a, read_png(run.root / p.rel_a), read_png(base.root / p.rel_b), -1); }
+
+  void compare_video(const Pair& p) {
+    const fs::path pa = run.root / p.rel_a, pb = base.root / p.rel_b;
     VideoSample va = sample_video(pa, settings.video_frames), vb = sample_video(pb, settings.video_frames);
     if (va.frame_count != vb.frame_count) {
-      auto& d = add("fail", "video_frames", id, rel_a,
-                    rel_a + ": " + std::to_string(va.frame_count) + " frames, baseline " + std::to_string(vb.frame_count));
+      auto& d = add("fail", "video_frames", p.case_id, p.rel_a,
+                    p.rel_a + ": " + std::to_string(va.frame_count) + " frames, baseline " + std::to_string(vb.frame_count));
+      d.column = "frame count";
       d.a = va.frame_count;
       d.b = vb.frame_count;
     }
@@ -385,86 +810,193 @@ struct Checker {
     for (size_t kb = 0; kb < vb.indices.size(); ++kb) {
       auto it = std::find(va.indices.begin(), va.indices.end(), vb.indices[kb]);
       if (it == va.indices.end()) continue;
-      compare_image(id, rel_a, va.frames[static_cast<size_t>(it - va.indices.begin())], vb.frames[kb], vb.indices[kb]);
+      compare_image(p.case_id, p.rel_a, va.frames[static_cast<size_t>(it - va.indices.begin())], vb.frames[kb], vb.indices[kb]);
     }
   }
 
-  // --- one case ---------------------------------------------------------------------------------
-  void compare_case(const CaseEntry& ca, const CaseEntry& cb) {
-    const std::string id = ca.id;
-    if (ca.status != cb.status)
-      add("fail", "status", id, "manifest.json",
-          "manifest.json status: run \"" + ca.status + "\", baseline \"" + cb.status + "\"");
-    compare_counters(counters_of(ca.entry), counters_of(cb.entry), id, ca.ptr.to_string() + "/counters", "counter");
-    std::vector<std::string> fa = comparable_files(run.root / ca.dir), fb = comparable_files(base.root / cb.dir);
+  // a file of no known kind: reported, and compared byte for byte
+  void compare_bytes(const Pair& p) {
+    if (io::sha256_file(run.root / p.rel_a) != io::sha256_file(base.root / p.rel_b))
+      add("fail", "bytes", p.case_id, p.rel_a, p.rel_a + ": content differs (no comparer knows this kind of file; compared byte for byte)")
+          .column = "bytes";
+  }
+
+  // --- the files of one case or of the run ------------------------------------------------------
+  void compare_files(const std::string& id, const CaseEntry* ca, const CaseEntry* cb, const std::vector<std::string>& fa,
+                     const std::vector<std::string>& fb, const std::string& dir_a, const std::string& dir_b, bool inputs) {
+    const bool in_case = ca != nullptr;
     std::set<std::string> sa(fa.begin(), fa.end()), sb(fb.begin(), fb.end());
-    auto rel_run = [&](const std::string& f) { return (fs::path(ca.dir) / f).generic_string(); };
-    auto rel_base = [&](const std::string& f) { return (fs::path(cb.dir) / f).generic_string(); };
-    for (const auto& f : fb)
-      if (!sa.count(f)) add("fail", "missing_file", id, rel_run(f), rel_run(f) + ": missing in the run (the baseline has it)");
+    std::vector<std::string> all(fb.begin(), fb.end());
     for (const auto& f : fa)
-      if (!sb.count(f)) add("fail", "extra_file", id, rel_run(f), rel_run(f) + ": not in the baseline");
-    for (const auto& f : fb) {
-      if (!sa.count(f)) continue;
-      const std::string ra = rel_run(f), rb = rel_base(f);
-      if (f == "timeseries.csv") compare_timeseries(ca, cb, ra, rb);
-      else if (f == "model.json") compare_model(id, ra, rb);
-      else if (f == "video.webm" || f == "video.mp4") compare_video(id, ra, rb);
-      else compare_image(id, ra, read_png(run.root / ra), read_png(base.root / rb), -1);
+      if (!sb.count(f)) all.push_back(f);
+    auto rel = [](const std::string& dir, const std::string& f) { return dir.empty() ? f : (fs::path(dir) / f).generic_string(); };
+    for (const auto& f : all) {
+      const Kind* k = find_kind(f, in_case);
+      if (inputs != (k && k->input)) continue;
+      const std::string ra = rel(dir_a, f), rb = rel(dir_b, f);
+      if (k && !k->info.compared) {
+        if (sa.count(f)) result.not_compared.push_back({ra, k->info.name, k->info.what});
+        continue;
+      }
+      if (!k && sa.count(f))
+        add("warn", "unknown_kind", id, ra, ra + ": no comparer knows this kind of file; compared byte for byte").column = f;
+      if (!sa.count(f)) {
+        add("fail", "missing_file", id, ra, ra + ": missing in the run (the baseline has it)").column = f;
+        continue;
+      }
+      if (!sb.count(f)) {
+        add("fail", "extra_file", id, ra, ra + ": not in the baseline").column = f;
+        continue;
+      }
+      Pair p{id, ca, cb, ra, rb};
+      (this->*(k ? k->compare : &Checker::compare_bytes))(p);
     }
   }
 
-  void summarize() {
-    auto rank = [](const std::string& sev) { return sev == "fail" ? 3 : sev == "warn" ? 2 : sev == "info" ? 1 : 0; };
+  void compare_case(const CaseEntry& ca, const CaseEntry& cb, const FileSets& fa, const FileSets& fb) {
+    const std::string id = ca.id;
+    const auto& la = fa.by_case.at(ca.id);
+    const auto& lb = fb.by_case.at(cb.id);
+    // inputs first: the resolved model and the settings
+    compare_files(id, &ca, &cb, la, lb, ca.dir, cb.dir, true);
+    compare_settings(ca, cb);
+    // then the outputs
+    if (ca.status != cb.status) {
+      auto& d = add("fail", "status", id, "manifest.json", "manifest.json status: run \"" + ca.status + "\", baseline \"" + cb.status + "\"");
+      d.column = "status";
+      d.old_value = cb.status;
+      d.new_value = ca.status;
+    }
+    compare_counters(counters_of(ca.entry), counters_of(cb.entry), id, ca.ptr.to_string() + "/counters", "counter");
+    compare_files(id, &ca, &cb, la, lb, ca.dir, cb.dir, false);
+  }
+
+  // --- the verdict of each case -----------------------------------------------------------------
+  static bool declared(const IntendedChange& c, const Difference& d) {
+    if (c.path != d.column) return false;
+    if (!c.cases.empty() && std::find(c.cases.begin(), c.cases.end(), d.case_id) == c.cases.end()) return false;
+    return same_value(c.value, d.new_value);
+  }
+
+  std::string short_item(const Difference& d) const { return d.message.substr(prefix(d.case_id).size()); }
+
+  void classify() {
+    std::vector<bool> used(settings.intended.size(), false);
+    for (auto& d : result.differences) {
+      if (d.kind != "input") continue;
+      for (size_t i = 0; i < settings.intended.size(); ++i)
+        if (declared(settings.intended[i], d)) {
+          d.severity = "intended";
+          d.message += " (declared intended change)";
+          used[i] = true;
+        }
+    }
+    for (size_t i = 0; i < settings.intended.size(); ++i)
+      if (!used[i])
+        add("warn", "intended", "", opt.check_file ? opt.check_file->string() : "",
+            settings.intended[i].where + ": declared intended change " + settings.intended[i].path + " = " +
+                settings.intended[i].value.dump() + " not seen in any case")
+            .column = settings.intended[i].path;
+
     std::vector<std::string> ids;
     std::set<std::string> seen;
     for (const auto& c : base.cases)
       if (seen.insert(c.id).second) ids.push_back(c.id);
     for (const auto& c : run.cases)
       if (seen.insert(c.id).second) ids.push_back(c.id);
-    ids.push_back("");  // run-level items (cost, manifest)
+    bool any_input = false;
+    for (const auto& d : result.differences) any_input |= d.kind == "input";
+    ids.push_back("");
     for (const auto& id : ids) {
       CaseReport cr;
-      cr.case_id = id.empty() ? "(manifest)" : id;
-      const Difference* worst = nullptr;
+      cr.case_id = id.empty() ? "(run)" : id;
+      bool inputs = false, undeclared = false, missing = false, extra = false;
       for (const auto& d : result.differences) {
-        if (d.case_id != id || d.severity == "info") continue;
-        if (!worst || rank(d.severity) > rank(worst->severity) ||
-            (rank(d.severity) == rank(worst->severity) && d.score > worst->score))
+        if (d.case_id != id) continue;
+        if (d.kind == "input") {
+          inputs = true;
+          undeclared |= d.severity == "fail";
+          cr.inputs.push_back(d.column + ": " + value_text(d.old_value) + " -> " + value_text(d.new_value) +
+                              (d.severity == "intended" ? " (intended)" : ""));
+        }
+        missing |= d.kind == "missing_case";
+        extra |= d.kind == "extra_case";
+      }
+      // the results of a case whose inputs changed (and the run's own files, when any input changed) moved
+      const bool follows = inputs || (id.empty() && any_input);
+      const Difference* worst = nullptr;
+      auto rank = [](const std::string& s) { return s == "fail" ? 3 : s == "moved" ? 2 : s == "warn" ? 1 : 0; };
+      for (auto& d : result.differences) {
+        if (d.case_id != id || d.kind == "input" || d.kind == "missing_case" || d.kind == "extra_case") continue;
+        if (follows && d.severity == "fail") d.severity = "moved";
+        if (d.severity == "info" || d.severity == "intended") continue;
+        if (!worst || rank(d.severity) > rank(worst->severity) || (rank(d.severity) == rank(worst->severity) && d.score > worst->score))
           worst = &d;
       }
-      if (worst) {
-        cr.status = worst->severity;
-        cr.worst = worst->message.substr(prefix(id).size());
+      if (inputs) {
+        std::vector<const ColumnReport*> moved;
+        for (const auto& c : result.columns)
+          if (c.case_id == id && !c.pass) moved.push_back(&c);
+        std::stable_sort(moved.begin(), moved.end(), [](const ColumnReport* x, const ColumnReport* y) { return x->ratio > y->ratio; });
+        for (const auto* c : moved)
+          cr.moved.push_back(c->file + " " + c->column + ": largest deviation " + with_unit(c->abs_diff, c->unit) + " = " +
+                             times_tol(c->ratio) + " at t=" + shortnum(c->time));
+        for (const auto& d : result.differences)
+          if (d.case_id == id && d.severity == "moved" && d.kind != "value") cr.moved.push_back(short_item(d));
+      }
+      if (missing) {
+        cr.status = "missing";
+        cr.worst = "in the baseline, not in the run";
+      } else if (extra) {
+        cr.status = "extra";
+        cr.worst = "in the run, not in the baseline";
+      } else if (undeclared) {
+        cr.status = "input changed";
+        std::string w;
+        for (const auto& in : cr.inputs) w += (w.empty() ? "" : "; ") + in;
+        if (cr.inputs.size() > 3) w = cr.inputs[0] + "; " + cr.inputs[1] + "; ... (" + std::to_string(cr.inputs.size()) + " inputs)";
+        cr.worst = w + "; results moved: " + (cr.moved.empty() ? std::string("none") : cr.moved.front());
+      } else if (worst && worst->severity == "fail") {
+        cr.status = "regression";
+        cr.worst = short_item(*worst);
       } else {
         cr.status = "pass";
-        const ColumnReport* wc = nullptr;
-        int ncols = 0, nimages = 0;
-        for (const auto& c : result.columns)
-          if (c.case_id == id) {
-            ++ncols;
-            if (!wc || c.ratio > wc->ratio) wc = &c;
-          }
-        const ImageReport* wi = nullptr;
-        for (const auto& im : result.images)
-          if (im.case_id == id) {
-            ++nimages;
-            if (!wi || im.bad > wi->bad) wi = &im;
-          }
-        if (wc && wc->ratio > 0)
-          cr.worst = "closest column " + wc->column + ": |a-b| " + shortnum(wc->abs_diff) + " at t=" + shortnum(wc->time) +
-                     " (" + shortnum(wc->ratio) + " of allowed)";
-        if (wi && wi->bad > 0)
-          cr.worst += std::string(cr.worst.empty() ? "" : "; ") + "worst image " + wi->file +
-                      (wi->frame >= 0 ? " frame " + std::to_string(wi->frame) : std::string()) + ": " +
-                      std::to_string(wi->bad) + " bad pixels";
-        if (cr.worst.empty() && (ncols || nimages))
-          cr.worst = "identical (" + std::to_string(ncols) + " columns, " + std::to_string(nimages) + " images)";
-        if (id.empty() && cr.worst.empty()) cr.worst = "counters and cost within ±" + pct(settings.counter_warn);
-        if (cr.worst.empty()) cr.worst = "nothing to compare";
+        cr.intended = inputs;
+        if (inputs) {
+          cr.worst = "intended change " + cr.inputs.front() + "; results moved: " + (cr.moved.empty() ? std::string("none") : cr.moved.front());
+        } else if (worst) {
+          cr.worst = (worst->severity == "moved" ? "moved with the inputs: " : "warning: ") + short_item(*worst);
+        } else {
+          const ColumnReport* wc = nullptr;
+          int ncols = 0, nimages = 0;
+          for (const auto& c : result.columns)
+            if (c.case_id == id) {
+              ++ncols;
+              if (!wc || c.ratio > wc->ratio) wc = &c;
+            }
+          for (const auto& im : result.images) nimages += im.case_id == id;
+          if (wc && wc->ratio > 0)
+            cr.worst = "closest: " + wc->file + " " + wc->column + " " + with_unit(wc->abs_diff, wc->unit) + " = " +
+                       times_tol(wc->ratio) + " at t=" + shortnum(wc->time);
+          else if (ncols || nimages)
+            cr.worst = "identical (" + std::to_string(ncols) + " quantities, " + std::to_string(nimages) + " images)";
+          else
+            cr.worst = id.empty() ? "counters and cost within ±" + pct(settings.counter_warn) : "nothing to compare";
+        }
       }
       result.cases.push_back(std::move(cr));
     }
+  }
+
+  void prepare_output_folder() {
+    std::error_code ec;
+    if (!fs::exists(fs::symlink_status(out_dir, ec))) return;
+    // only a folder this checker wrote (it holds check.json) or an empty one is replaced
+    if (!fs::is_directory(fs::symlink_status(out_dir, ec)) ||
+        (!fs::is_empty(out_dir, ec) && !fs::is_regular_file(out_dir / "check.json", ec)))
+      throw CantCreateError(out_dir.string() + ": exists and was not written by talus check; not replaced (move it away)");
+    fs::remove_all(out_dir, ec);
+    if (ec) throw IoError(out_dir.string() + ": cannot remove the previous check report (" + ec.message() + ")");
   }
 
   void run_all() {
@@ -474,31 +1006,98 @@ struct Checker {
       throw MissingInputError(opt.baseline_dir.string() + ": no such baseline folder (write one with talus check --update)");
     run = read_run_folder(opt.run_dir);
     base = read_run_folder(opt.baseline_dir);
-    out_dir = opt.run_dir / "check";
-    if (opt.write_outputs) {
-      fs::remove_all(out_dir, ec);
-      if (ec) throw IoError(out_dir.string() + ": cannot remove the previous check images (" + ec.message() + ")");
+    if (!base.cases.empty()) {
+      run_rtol = base.cases.front().solver_rtol;
+      run_atol = base.cases.front().solver_atol;
     }
+    out_dir = opt.run_dir / kOutputFolder;
+    if (opt.write_outputs) prepare_output_folder();
+    const FileSets fa = split_files(run), fb = split_files(base);
     for (const auto& cb : base.cases) {
       const CaseEntry* ca = run.find(cb.id);
       if (!ca) add("fail", "missing_case", cb.id, cb.dir, "case missing in the run (" + cb.dir + ")");
-      else compare_case(*ca, cb);
+      else compare_case(*ca, cb, fa, fb);
     }
     for (const auto& ca : run.cases)
       if (!base.find(ca.id)) add("fail", "extra_case", ca.id, ca.dir, "case not in the baseline (" + ca.dir + ")");
-    compare_cost();
-    compare_manifest_info();
-    summarize();
+    compare_files("", nullptr, nullptr, fa.run, fb.run, "", "", false);
+    classify();
     result.exit_code = result.fails() > 0 ? 1 : 0;
   }
 };
+
+const std::vector<Kind>& registry() {
+  static const std::vector<Kind> kinds = {
+      // inputs of a case
+      {{"model", {"model.json"}, true, true,
+        "the resolved model: an input, compared first, by JSON path (named elements by name; elements disabled "
+        "on both sides ignored)"},
+       &Checker::compare_model, true},
+      // outputs of a case
+      {{"timeseries", {"timeseries.csv"}, true, true,
+        "every column by name on the matched instants: |a-b| <= atol + rtol |b|, tolerance by column class"},
+       &Checker::compare_timeseries},
+      {{"poses", {"poses.csv"}, true, true,
+        "every body's position (distance, length tolerance) and orientation (rotation angle), other columns as "
+        "time-series columns"},
+       &Checker::compare_poses},
+      {{"opensim", {"*.sto", "*.mot"}, true, true,
+        "OpenSim storage/motion: every header line, then every column by name as a time series"},
+       &Checker::compare_opensim},
+      {{"image", {"*.png"}, true, true, "decoded RGBA pixels: bad-pixel fraction and size"}, &Checker::compare_png},
+      {{"video", {"video.webm", "video.mp4", "*.webm", "*.mp4"}, true, true,
+        "frame count and evenly spaced decoded frames, as images"},
+       &Checker::compare_video},
+      // the run's own files
+      {{"manifest", {"manifest.json"}, false, true,
+        "status and solver counters of every case (compared with its case), cost entries, versions (notes); "
+        "wall times never"},
+       &Checker::compare_manifest},
+      {{"claims", {"findings.json", "claims.json"}, false, true,
+        "lists of objects with an \"id\" matched by id: verdicts exactly, numbers within the claims tolerance, "
+        "other text as notes"},
+       &Checker::compare_claims},
+      {{"table", {"sweep.csv", "*sweep*.csv", "figures/*.csv", "tables/*.csv"}, false, true,
+        "a tidy table: rows by their key columns (study, case, id when present, else the row number), numeric "
+        "cells within the column's tolerance, text cells exactly"},
+       &Checker::compare_table},
+      // not compared, by design
+      {{"experiment", {"experiment.json"}, false, false,
+        "an input: compared as each case's resolved model.json and settings"}},
+      {{"cost-table", {"cost.csv"}, false, false, "the same counters as manifest.json's cost entries, plus wall times"}},
+      {{"log", {"run.log", "*.log"}, false, false, "the log holds wall times"}},
+      {{"case-log", {"*.log"}, true, false, "the log holds wall times"}},
+      {{"report", {"index.html", "*.html", "figures/*.svg", "assets/*", "*.css", "*.js"}, false, false,
+        "drawn from the compared data (figure CSVs, claims, time series)"}},
+  };
+  return kinds;
+}
 }  // namespace
+
+const std::vector<FileKindInfo>& file_kinds() {
+  static const std::vector<FileKindInfo> infos = [] {
+    std::vector<FileKindInfo> v;
+    for (const auto& k : registry()) v.push_back(k.info);
+    return v;
+  }();
+  return infos;
+}
+
+const FileKindInfo* kind_of(const std::string& rel, bool in_case) {
+  const Kind* k = find_kind(rel, in_case);
+  return k ? &k->info : nullptr;
+}
 
 int Result::fails() const {
   return static_cast<int>(std::count_if(differences.begin(), differences.end(), [](const Difference& d) { return d.severity == "fail"; }));
 }
 int Result::warnings() const {
   return static_cast<int>(std::count_if(differences.begin(), differences.end(), [](const Difference& d) { return d.severity == "warn"; }));
+}
+const CaseReport* Result::find_case(const std::string& id) const {
+  for (const auto& c : cases)
+    if (c.case_id == id) return &c;
+  return nullptr;
 }
 
 Result run_check(const Options& options) {
@@ -509,11 +1108,17 @@ Result run_check(const Options& options) {
     c.run_all();
     if (options.write_outputs) write_reports(c.result, options);
     print_summary(c.result, options, out);
-  } catch (const std::exception& e) {
+  } catch (const Error& e) {
     Result r;
-    r.exit_code = 2;
+    r.exit_code = e.exit_code();
     r.error = e.what();
     err << "talus check: error: " << e.what() << "\n";
+    return r;
+  } catch (const std::exception& e) {
+    Result r;
+    r.exit_code = kExitSoftware;
+    r.error = e.what();
+    err << "talus check: internal error: " << e.what() << "\n";
     return r;
   }
   return std::move(c.result);

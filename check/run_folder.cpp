@@ -66,21 +66,43 @@ RunFolder read_run_folder(const fs::path& root) {
   return rf;
 }
 
-std::vector<std::string> comparable_files(const fs::path& case_dir) {
+std::vector<std::string> files_below(const fs::path& dir) {
   std::vector<std::string> out;
   std::error_code ec;
-  if (!fs::is_directory(case_dir, ec)) return out;
-  for (const char* f : {"timeseries.csv", "model.json", "video.webm", "video.mp4"})
-    if (fs::exists(case_dir / f, ec)) out.push_back(f);
-  std::vector<std::string> pngs;
-  for (auto it = fs::recursive_directory_iterator(case_dir, ec); !ec && it != fs::recursive_directory_iterator();
+  if (!fs::is_directory(dir, ec)) return out;
+  for (auto it = fs::recursive_directory_iterator(dir, ec); !ec && it != fs::recursive_directory_iterator();
        it.increment(ec)) {
-    if (it->is_regular_file(ec) && it->path().extension() == ".png")
-      pngs.push_back(it->path().lexically_relative(case_dir).generic_string());
+    const fs::path rel = it->path().lexically_relative(dir);
+    const std::string first = rel.begin()->string();
+    if (it.depth() == 0 && !first.empty() && first[0] == '.') {
+      if (it->is_directory(ec)) it.disable_recursion_pending();
+      continue;  // RUN/.check/, staging folders of an unfinished run
+    }
+    if (it->symlink_status(ec).type() == fs::file_type::regular) out.push_back(rel.generic_string());
   }
-  std::sort(pngs.begin(), pngs.end());
-  out.insert(out.end(), pngs.begin(), pngs.end());
+  if (ec) throw MissingInputError("cannot list " + dir.string() + ": " + ec.message());
+  std::sort(out.begin(), out.end());
   return out;
+}
+
+FileSets split_files(const RunFolder& rf) {
+  FileSets s;
+  const std::vector<std::string> all = files_below(rf.root);
+  for (const auto& c : rf.cases) s.by_case[c.id];
+  for (const auto& f : all) {
+    const CaseEntry* owner = nullptr;
+    for (const auto& c : rf.cases) {
+      const std::string prefix = fs::path(c.dir).lexically_normal().generic_string() + "/";
+      if (f.compare(0, prefix.size(), prefix) == 0 && (!owner || prefix.size() > owner->dir.size() + 1)) owner = &c;
+    }
+    if (owner) {
+      const std::string prefix = fs::path(owner->dir).lexically_normal().generic_string() + "/";
+      s.by_case[owner->id].push_back(f.substr(prefix.size()));
+    } else {
+      s.run.push_back(f);
+    }
+  }
+  return s;
 }
 
 }  // namespace talus::check

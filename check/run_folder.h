@@ -1,6 +1,7 @@
 // What the checker reads of a run folder: manifest.json's cases and each case's comparable files.
 #pragma once
 #include <filesystem>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -28,8 +29,16 @@ struct RunFolder {
 // reads RUN/manifest.json and checks the shape the checker needs; MissingInputError / ConfigError
 RunFolder read_run_folder(const std::filesystem::path& root);
 
-// the files `talus check` compares and `--update` copies for one case, relative to the case folder,
-// sorted: timeseries.csv, model.json, video.webm, video.mp4 (when present) and every *.png below it
-std::vector<std::string> comparable_files(const std::filesystem::path& case_dir);
+// every regular file below `dir` (symbolic links not followed), relative to it, sorted; leaves out
+// RUN/.check/ (the checker's own reports) and hidden top-level entries (staging folders)
+std::vector<std::string> files_below(const std::filesystem::path& dir);
+
+// a run folder's files, split by owner: per case (relative to its case folder) and the run's own
+// (relative to the run folder, everything not below a case folder)
+struct FileSets {
+  std::map<std::string, std::vector<std::string>> by_case;  // case id -> files
+  std::vector<std::string> run;
+};
+FileSets split_files(const RunFolder& rf);
 
 }  // namespace talus::check

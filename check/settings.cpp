@@ -1,4 +1,5 @@
-// Check-file parsing and the tolerance of each time-series column (see checker.h).
+// Check-file parsing (every problem reported at once) and the tolerance and unit of each
+// time-series column (see checker.h).
 #include <algorithm>
 #include <cmath>
 #include <set>
@@ -16,99 +17,195 @@ namespace {
 const std::set<std::string> kClasses = {"positions", "velocities",  "accelerations", "angles",
                                         "energy",    "diagnostics", "moments",       "other"};
 
+bool ends_with(const std::string& s, const std::string& suffix) {
+  return s.size() > suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+// reads the check file, collecting every problem instead of stopping at the first
 struct Reader {
   const Json& doc;
-  [[noreturn]] void fail(const Ptr& p, const std::string& what) const {
-    throw ConfigError(doc.where(p) + ": " + what);
-  }
+  std::vector<std::string> errors;
+  void fail(const Ptr& p, const std::string& what) { errors.push_back(doc.where(p) + ": " + what); }
   static std::string type_of(const json& v) {
     if (v.is_number_integer() || v.is_number_unsigned()) return "an integer";
     if (v.is_number()) return "a number";
     return std::string("a ") + v.type_name();
   }
-  const json& object(const json& v, const Ptr& p, const std::set<std::string>& keys) const {
-    if (!v.is_object()) fail(p, "expected an object, got " + type_of(v));
+  // false if `v` is not an object; unknown keys are reported (and left out by the callers)
+  bool object(const json& v, const Ptr& p, const std::set<std::string>& keys) {
+    if (!v.is_object()) {
+      fail(p, "expected an object, got " + type_of(v));
+      return false;
+    }
     for (auto it = v.begin(); it != v.end(); ++it)
       if (!keys.empty() && !keys.count(it.key())) {
         std::string known;
         for (const auto& k : keys) known += (known.empty() ? "" : ", ") + k;
         fail(p / it.key(), "unknown key \"" + it.key() + "\" (expected one of: " + known + ")");
       }
-    return v;
+    return true;
   }
-  double number(const json& v, const Ptr& p, double lo, double hi) const {
-    if (!v.is_number()) fail(p, "expected a number, got " + type_of(v));
+  void number(const json& obj, const char* key, const Ptr& p, double lo, double hi, double& dst) {
+    if (!obj.contains(key)) return;
+    const json& v = obj[key];
+    if (!v.is_number()) return fail(p / key, "expected a number, got " + type_of(v));
     double x = v.get<double>();
-    if (!(x >= lo && x <= hi)) fail(p, "expected a number in [" + fmt(lo) + ", " + fmt(hi) + "], got " + fmt(x));
-    return x;
+    if (!(x >= lo && x <= hi)) return fail(p / key, "expected a number in [" + fmt(lo) + ", " + fmt(hi) + "], got " + fmt(x));
+    dst = x;
   }
-  int integer(const json& v, const Ptr& p, int lo, int hi) const {
-    if (!v.is_number_integer() && !v.is_number_unsigned()) fail(p, "expected an integer, got " + type_of(v));
+  void number(const json& obj, const char* key, const Ptr& p, double lo, double hi, std::optional<double>& dst) {
+    double x = 0;
+    const size_t before = errors.size();
+    if (!obj.contains(key)) return;
+    number(obj, key, p, lo, hi, x);
+    if (errors.size() == before) dst = x;
+  }
+  void integer(const json& obj, const char* key, const Ptr& p, int lo, int hi, int& dst) {
+    if (!obj.contains(key)) return;
+    const json& v = obj[key];
+    if (!v.is_number_integer() && !v.is_number_unsigned()) return fail(p / key, "expected an integer, got " + type_of(v));
     long long x = v.get<long long>();
-    if (x < lo || x > hi) fail(p, "expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + std::to_string(x));
-    return static_cast<int>(x);
+    if (x < lo || x > hi)
+      return fail(p / key, "expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + std::to_string(x));
+    dst = static_cast<int>(x);
   }
   static std::string fmt(double x) {
     char b[64];
     std::snprintf(b, sizeof b, "%g", x);
     return b;
   }
-  TolOverride tol(const json& v, const Ptr& p) const {
-    object(v, p, {"rtol", "atol"});
+  TolOverride tol(const json& v, const Ptr& p) {
     TolOverride t;
-    if (v.contains("rtol")) t.rtol = number(v["rtol"], p / "rtol", 0, 1e30);
-    if (v.contains("atol")) t.atol = number(v["atol"], p / "atol", 0, 1e30);
+    if (!object(v, p, {"rtol", "atol"})) return t;
+    number(v, "rtol", p, 0, 1e30, t.rtol);
+    number(v, "atol", p, 0, 1e30, t.atol);
     return t;
   }
 };
-}  // namespace
 
-namespace {
 Settings parse(const Json& doc) {
-  {
-    const json& root = doc.root;
-    Reader r{doc};
-    Settings s;
-    const Ptr top("");
-    r.object(root, top, {"timeseries", "counters", "images"});
+  const json& root = doc.root;
+  Reader r{doc, {}};
+  Settings s;
+  const Ptr top("");
+  if (r.object(root, top, {"timeseries", "poses", "claims", "counters", "images", "intended_changes"})) {
     if (root.contains("timeseries")) {
       const Ptr p = top / "timeseries";
-      const json& ts = r.object(root["timeseries"], p,
-                                {"solver_factor", "rtol_floor", "atol_floor", "diagnostics_atol", "time_match", "classes", "columns"});
-      if (ts.contains("solver_factor")) s.solver_factor = r.number(ts["solver_factor"], p / "solver_factor", 0, 1e30);
-      if (ts.contains("rtol_floor")) s.rtol_floor = r.number(ts["rtol_floor"], p / "rtol_floor", 0, 1e30);
-      if (ts.contains("atol_floor")) s.atol_floor = r.number(ts["atol_floor"], p / "atol_floor", 0, 1e30);
-      if (ts.contains("diagnostics_atol")) s.diagnostics_atol = r.number(ts["diagnostics_atol"], p / "diagnostics_atol", 0, 1e30);
-      if (ts.contains("time_match")) s.time_match = r.number(ts["time_match"], p / "time_match", 0, 1);
-      if (ts.contains("classes")) {
-        const json& c = r.object(ts["classes"], p / "classes", kClasses);
-        for (auto it = c.begin(); it != c.end(); ++it) s.classes[it.key()] = r.tol(it.value(), p / "classes" / it.key());
+      const json& ts = root["timeseries"];
+      if (r.object(ts, p, {"solver_factor", "rtol_floor", "atol_floor", "diagnostics_atol", "time_match", "classes", "columns"})) {
+        r.number(ts, "solver_factor", p, 0, 1e30, s.solver_factor);
+        r.number(ts, "rtol_floor", p, 0, 1e30, s.rtol_floor);
+        r.number(ts, "atol_floor", p, 0, 1e30, s.atol_floor);
+        r.number(ts, "diagnostics_atol", p, 0, 1e30, s.diagnostics_atol);
+        r.number(ts, "time_match", p, 0, 1, s.time_match);
+        if (ts.contains("classes") && r.object(ts["classes"], p / "classes", kClasses))
+          for (auto it = ts["classes"].begin(); it != ts["classes"].end(); ++it)
+            if (kClasses.count(it.key())) s.classes[it.key()] = r.tol(it.value(), p / "classes" / it.key());
+        if (ts.contains("columns") && r.object(ts["columns"], p / "columns", {}))
+          for (auto it = ts["columns"].begin(); it != ts["columns"].end(); ++it) {
+            if (it.key() == "t") {
+              r.fail(p / "columns" / "t", "\"t\" is the matching key, not a compared column (see time_match)");
+              continue;
+            }
+            s.columns[it.key()] = r.tol(it.value(), p / "columns" / it.key());
+          }
       }
-      if (ts.contains("columns")) {
-        const json& c = r.object(ts["columns"], p / "columns", {});
-        for (auto it = c.begin(); it != c.end(); ++it) {
-          if (it.key() == "t") r.fail(p / "columns" / "t", "\"t\" is the matching key, not a compared column (see time_match)");
-          s.columns[it.key()] = r.tol(it.value(), p / "columns" / it.key());
-        }
+    }
+    if (root.contains("poses")) {
+      const Ptr p = top / "poses";
+      const json& c = root["poses"];
+      if (r.object(c, p, {"length_atol_m", "length_rtol", "angle_atol_deg"})) {
+        r.number(c, "length_atol_m", p, 0, 1e30, s.pose_length_atol);
+        r.number(c, "length_rtol", p, 0, 1e30, s.pose_length_rtol);
+        r.number(c, "angle_atol_deg", p, 0, 360, s.pose_angle_atol_deg);
+      }
+    }
+    if (root.contains("claims")) {
+      const Ptr p = top / "claims";
+      const json& c = root["claims"];
+      if (r.object(c, p, {"rtol", "atol"})) {
+        r.number(c, "rtol", p, 0, 1e30, s.claims_rtol);
+        r.number(c, "atol", p, 0, 1e30, s.claims_atol);
       }
     }
     if (root.contains("counters")) {
       const Ptr p = top / "counters";
-      const json& c = r.object(root["counters"], p, {"warn", "fail"});
-      if (c.contains("warn")) s.counter_warn = r.number(c["warn"], p / "warn", 0, 1e9);
-      if (c.contains("fail")) s.counter_fail = r.number(c["fail"], p / "fail", 0, 1e9);
-      if (s.counter_warn > s.counter_fail)
-        r.fail(p / "warn", "expected warn <= fail, got warn " + Reader::fmt(s.counter_warn) + " > fail " + Reader::fmt(s.counter_fail));
+      const json& c = root["counters"];
+      if (r.object(c, p, {"warn", "fail"})) {
+        r.number(c, "warn", p, 0, 1e9, s.counter_warn);
+        r.number(c, "fail", p, 0, 1e9, s.counter_fail);
+        if (s.counter_warn > s.counter_fail)
+          r.fail(p / "warn", "expected warn <= fail, got warn " + Reader::fmt(s.counter_warn) + " > fail " +
+                                 Reader::fmt(s.counter_fail));
+      }
     }
     if (root.contains("images")) {
       const Ptr p = top / "images";
-      const json& c = r.object(root["images"], p, {"channel_tolerance", "max_bad_fraction", "video_frames"});
-      if (c.contains("channel_tolerance")) s.channel_tolerance = r.integer(c["channel_tolerance"], p / "channel_tolerance", 0, 255);
-      if (c.contains("max_bad_fraction")) s.max_bad_fraction = r.number(c["max_bad_fraction"], p / "max_bad_fraction", 0, 1);
-      if (c.contains("video_frames")) s.video_frames = r.integer(c["video_frames"], p / "video_frames", 0, 1000);
+      const json& c = root["images"];
+      if (r.object(c, p, {"channel_tolerance", "max_bad_fraction", "video_frames"})) {
+        r.integer(c, "channel_tolerance", p, 0, 255, s.channel_tolerance);
+        r.number(c, "max_bad_fraction", p, 0, 1, s.max_bad_fraction);
+        r.integer(c, "video_frames", p, 0, 1000, s.video_frames);
+      }
     }
-    return s;
+    if (root.contains("intended_changes")) {
+      const Ptr p = top / "intended_changes";
+      const json& list = root["intended_changes"];
+      if (!list.is_array()) {
+        r.fail(p, "expected an array of {\"path\", \"value\"[, \"cases\"]}, got " + Reader::type_of(list));
+      } else {
+        for (size_t i = 0; i < list.size(); ++i) {
+          const Ptr pi = p / i;
+          const json& e = list[i];
+          if (!r.object(e, pi, {"path", "value", "cases"})) continue;
+          IntendedChange c;
+          c.where = doc.where(pi);
+          bool ok = true;
+          if (!e.contains("path") || !e["path"].is_string() || e["path"].get<std::string>().empty()) {
+            r.fail(pi / "path", "expected a non-empty string (an input path such as \"model/forces/NAME/KEY\"), got " +
+                                    (e.contains("path") ? Reader::type_of(e["path"]) : std::string("nothing")));
+            ok = false;
+          } else {
+            c.path = e["path"].get<std::string>();
+            if (c.path.rfind("model/", 0) != 0 && c.path.rfind("settings/", 0) != 0) {
+              r.fail(pi / "path", "expected a path starting with \"model/\" or \"settings/\", got \"" + c.path + "\"");
+              ok = false;
+            }
+          }
+          if (!e.contains("value")) {
+            r.fail(pi, "expected a \"value\" (the new value of the input), got none");
+            ok = false;
+          } else {
+            c.value = e["value"];
+          }
+          if (e.contains("cases")) {
+            if (!e["cases"].is_array()) {
+              r.fail(pi / "cases", "expected an array of case ids \"study/case\", got " + Reader::type_of(e["cases"]));
+              ok = false;
+            } else {
+              for (size_t k = 0; k < e["cases"].size(); ++k) {
+                const json& id = e["cases"][k];
+                if (!id.is_string() || id.get<std::string>().find('/') == std::string::npos) {
+                  r.fail(pi / "cases" / k, "expected a case id \"study/case\", got " +
+                                               (id.is_string() ? "\"" + id.get<std::string>() + "\"" : Reader::type_of(id)));
+                  ok = false;
+                } else {
+                  c.cases.push_back(id.get<std::string>());
+                }
+              }
+            }
+          }
+          if (ok) s.intended.push_back(std::move(c));
+        }
+      }
+    }
   }
+  if (!r.errors.empty()) {
+    std::string all;
+    for (const auto& e : r.errors) all += (all.empty() ? "" : "\n") + e;
+    throw ConfigError(all);
+  }
+  return s;
 }
 }  // namespace
 
@@ -117,15 +214,39 @@ Settings parse_settings(const json& root, const std::string& file) { return pars
 Settings load_settings(const fs::path& file) { return parse(load_json(file)); }
 
 std::string column_class(const std::string& c) {
-  if (c == "x" || c == "y" || c == "z") return "positions";
-  if (c == "vx" || c == "vy" || c == "vz") return "velocities";
-  if (c == "ax" || c == "ay" || c == "az") return "accelerations";
-  if (c.size() > 4 && c.compare(c.size() - 4, 4, "_deg") == 0) return "angles";
-  if (c == "energy" || c == "kinetic" || c == "potential" || c == "stored" || c == "damper_work" || c == "energy_balance")
+  const std::string leaf = c.substr(c.rfind('.') == std::string::npos ? 0 : c.rfind('.') + 1);
+  if (leaf == "constraint_norm" || leaf == "euler_norm_dev") return "diagnostics";
+  if (leaf == "m_mr" || leaf == "m_d" || ends_with(leaf, "_N_m")) return "moments";
+  if (leaf == "x" || leaf == "y" || leaf == "z" || ends_with(leaf, "_m")) return "positions";
+  if (leaf == "vx" || leaf == "vy" || leaf == "vz" || ends_with(leaf, "_m_s")) return "velocities";
+  if (leaf == "ax" || leaf == "ay" || leaf == "az" || ends_with(leaf, "_m_s2")) return "accelerations";
+  if (ends_with(leaf, "_deg")) return "angles";
+  if (leaf == "energy" || leaf == "kinetic" || leaf == "potential" || leaf == "stored" || leaf == "damper_work" ||
+      leaf == "energy_balance" || ends_with(leaf, "_J"))
     return "energy";
-  if (c == "constraint_norm" || c == "euler_norm_dev") return "diagnostics";
-  if (c == "m_mr" || c == "m_d") return "moments";
   return "other";
+}
+
+std::string unit_of(const std::string& c) {
+  const std::string leaf = c.substr(c.rfind('.') == std::string::npos ? 0 : c.rfind('.') + 1);
+  if (leaf == "t" || leaf == "time" || ends_with(leaf, "_s")) {
+    if (ends_with(leaf, "_N_m_s")) return "N·m·s";
+    if (ends_with(leaf, "_m_s")) return "m/s";
+    return "s";
+  }
+  if (leaf == "x" || leaf == "y" || leaf == "z" || ends_with(leaf, "_m")) return ends_with(leaf, "_N_m") ? "N·m" : "m";
+  if (leaf == "vx" || leaf == "vy" || leaf == "vz") return "m/s";
+  if (leaf == "ax" || leaf == "ay" || leaf == "az" || ends_with(leaf, "_m_s2")) return "m/s²";
+  if (ends_with(leaf, "_deg")) return "deg";
+  if (ends_with(leaf, "_rad")) return "rad";
+  if (ends_with(leaf, "_W")) return "W";
+  if (ends_with(leaf, "_N")) return "N";
+  if (leaf == "energy" || leaf == "kinetic" || leaf == "potential" || leaf == "stored" || leaf == "damper_work" ||
+      leaf == "energy_balance" || ends_with(leaf, "_J"))
+    return "J";
+  if (leaf == "m_mr" || leaf == "m_d") return "N·m";
+  if (leaf == "constraint_norm" || leaf == "euler_norm_dev") return "1";
+  return "";
 }
 
 Tolerance tolerance_for(const Settings& s, const std::string& column, double solver_rtol, double solver_atol) {

@@ -1,5 +1,6 @@
 // `talus check --update`: writes or refreshes a baseline folder from a run folder.
-// The new baseline is assembled in a staging folder beside the target and renamed into place,
+// The target is replaced only when it is empty, absent or a talus folder (a manifest.json written
+// by talus); the new baseline is assembled in a staging folder beside it and renamed into place,
 // so a failed update leaves the old baseline as it was.
 #include <algorithm>
 #include <iostream>
@@ -14,32 +15,64 @@
 namespace talus::check {
 namespace fs = std::filesystem;
 
-namespace {
-std::vector<std::string> files_below(const fs::path& root) {
-  std::vector<std::string> out;
+bool is_talus_folder(const fs::path& dir, std::string* why) {
+  auto no = [&](const std::string& w) {
+    if (why) *why = w;
+    return false;
+  };
   std::error_code ec;
-  if (!fs::is_directory(root, ec)) return out;
-  for (auto it = fs::recursive_directory_iterator(root, ec); !ec && it != fs::recursive_directory_iterator(); it.increment(ec))
-    if (it->is_regular_file(ec)) out.push_back(it->path().lexically_relative(root).generic_string());
-  std::sort(out.begin(), out.end());
-  return out;
+  const fs::file_status st = fs::symlink_status(dir, ec);
+  if (!fs::exists(st)) return true;
+  if (fs::is_symlink(st)) return no("is a symbolic link");
+  if (!fs::is_directory(st)) return no("exists and is not a folder");
+  if (fs::is_empty(dir, ec) && !ec) return true;
+  if (!fs::is_regular_file(fs::symlink_status(dir / "manifest.json", ec)))
+    return no("holds files but no manifest.json: not a talus run or baseline");
+  try {
+    const Json m = load_json(dir / "manifest.json");
+    const auto& r = m.root;
+    if (r.is_object() && r.contains("program") && r["program"].is_object() && r["program"].value("name", "") == "talus")
+      return true;
+  } catch (const Error& e) {
+    return no(std::string("holds a manifest.json that talus cannot read (") + e.what() + ")");
+  }
+  return no("holds a manifest.json not written by talus (no \"program\": {\"name\": \"talus\"})");
 }
 
-
+namespace {
 void do_update(const Options& o, UpdateResult& r, std::ostream& out) {
   std::error_code ec;
-  const RunFolder run = read_run_folder(o.run_dir);
   fs::path target = o.baseline_dir;
   if (target.filename().empty()) target = target.parent_path();  // "dir/" -> "dir"
+  // refuse before any work: the target must be talus's to replace
   if (fs::exists(target, ec) && fs::equivalent(target, o.run_dir, ec))
     throw UsageError(target.string() + ": the baseline folder is the run folder");
-  if (fs::exists(target, ec) && !fs::is_directory(target, ec))
-    throw CantCreateError(target.string() + ": exists and is not a folder");
+  if (std::string why; !is_talus_folder(target, &why))
+    throw CantCreateError(target.string() + ": " + why + "; not replaced (choose an empty or new folder, or a talus baseline)");
+  const RunFolder run = read_run_folder(o.run_dir);
+  {
+    // a baseline inside the run folder, or the run folder inside the baseline, would copy itself
+    const fs::path rt = fs::weakly_canonical(o.run_dir, ec), bt = fs::weakly_canonical(target, ec);
+    auto inside = [](const fs::path& a, const fs::path& b) {
+      auto [ia, ib] = std::mismatch(b.begin(), b.end(), a.begin(), a.end());
+      return ia == b.end();
+    };
+    if (!ec && (inside(bt, rt) || inside(rt, bt)))
+      throw UsageError(target.string() + ": the baseline folder and the run folder " + o.run_dir.string() + " contain one another");
+  }
 
-  // what the baseline holds: manifest.json and each case's comparable files
-  std::vector<std::string> files = {"manifest.json"};
+  // what the baseline holds: every file of a compared kind, and every file of no known kind
+  std::vector<std::pair<std::string, std::string>> files;  // path, kind
+  const FileSets sets = split_files(run);
+  for (const auto& f : sets.run) {
+    const FileKindInfo* k = kind_of(f, false);
+    if (!k || k->compared) files.emplace_back(f, k ? k->name : "unknown kind");
+  }
   for (const auto& c : run.cases)
-    for (const auto& f : comparable_files(run.root / c.dir)) files.push_back((fs::path(c.dir) / f).generic_string());
+    for (const auto& f : sets.by_case.at(c.id)) {
+      const FileKindInfo* k = kind_of(f, true);
+      if (!k || k->compared) files.emplace_back((fs::path(c.dir) / f).generic_string(), k ? k->name : "unknown kind");
+    }
   std::sort(files.begin(), files.end());
   files.erase(std::unique(files.begin(), files.end()), files.end());
 
@@ -48,7 +81,10 @@ void do_update(const Options& o, UpdateResult& r, std::ostream& out) {
   for (const auto& f : files_below(target)) old_hash[f] = io::sha256_file(target / f);
 
   io::StagedRun staged(target);  // a failure before commit() leaves the old baseline as it was
-  for (const auto& f : files) io::write_file(staged.dir() / f, read_text(run.root / f));
+  for (const auto& [f, kind] : files) {
+    io::write_file(staged.dir() / f, read_text(run.root / f));
+    ++r.by_kind[kind];
+  }
   staged.commit();  // also lists the baseline's own files in its manifest.json
 
   const std::vector<std::string> now = files_below(target);
@@ -62,12 +98,16 @@ void do_update(const Options& o, UpdateResult& r, std::ostream& out) {
   for (const auto& [f, h] : old_hash)
     if (!now_set.count(f)) r.removed.push_back(f);
 
-  out << "baseline " << target.string() << " written from " << o.run_dir.string() << ": " << r.added.size()
-      << " added, " << r.changed.size() << " changed, " << r.removed.size() << " removed, " << r.unchanged.size()
-      << " unchanged\n";
-  for (const auto& f : r.added) out << "  added    " << f << "\n";
-  for (const auto& f : r.changed) out << "  changed  " << f << "\n";
-  for (const auto& f : r.removed) out << "  removed  " << f << "\n";
+  std::string kinds;
+  for (const auto& [k, n] : r.by_kind) kinds += (kinds.empty() ? "" : ", ") + std::to_string(n) + " " + k;
+  out << "baseline " << target.string() << " written from " << o.run_dir.string() << ": " << files.size() << " files ("
+      << kinds << ")\n  " << r.added.size() << " added, " << r.changed.size() << " changed, " << r.removed.size()
+      << " removed, " << r.unchanged.size() << " unchanged" << (o.verbose ? "" : " (--verbose lists them)") << "\n";
+  if (o.verbose) {
+    for (const auto& f : r.added) out << "  added    " << f << "\n";
+    for (const auto& f : r.changed) out << "  changed  " << f << "\n";
+    for (const auto& f : r.removed) out << "  removed  " << f << "\n";
+  }
 }
 }  // namespace
 
@@ -77,11 +117,17 @@ UpdateResult update_baseline(const Options& options) {
   UpdateResult r;
   try {
     do_update(options, r, out);
-  } catch (const std::exception& e) {
+  } catch (const Error& e) {
     UpdateResult f;
-    f.exit_code = 2;
+    f.exit_code = e.exit_code();
     f.error = e.what();
     err << "talus check --update: error: " << e.what() << "\n";
+    return f;
+  } catch (const std::exception& e) {
+    UpdateResult f;
+    f.exit_code = kExitSoftware;
+    f.error = e.what();
+    err << "talus check --update: internal error: " << e.what() << "\n";
     return f;
   }
   return r;

@@ -272,7 +272,8 @@ bool verify_run(const fs::path& dir) {
     }
   }
   for (const std::string& rel : list_files(dir)) {
-    if (rel == "manifest.json" || listed.count(rel)) continue;
+    // RUN/.check/ holds the reports of `talus check`, written after the run (docs/LAYOUT.md)
+    if (rel == "manifest.json" || listed.count(rel) || rel.rfind(".check/", 0) == 0) continue;
     problem((dir / rel).string() + ": extra file (not listed in manifest.json)");
     ok = false;
   }

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 #include <vector>
@@ -178,19 +179,19 @@ TEST_F(Check, RunAgainstItsCopyPasses) {
   EXPECT_EQ(r.columns.size(), 2 * (kColumns.size() - 1));  // every column but t, both cases
   EXPECT_EQ(r.images.size(), 2u);
   for (const auto& c : r.columns) EXPECT_EQ(c.compared, kRows) << c.column;
-  const json j = read_json(run / "check.json");
+  const json j = read_json(run / ".check" / "check.json");
   EXPECT_EQ(j["result"], "pass");
   EXPECT_EQ(j["exit_code"], 0);
-  EXPECT_TRUE(fs::exists(run / "check.html"));
+  EXPECT_TRUE(fs::exists(run / ".check" / "check.html"));
   EXPECT_NE(out.str().find("free-motion/classical"), std::string::npos);
 }
 
 TEST_F(Check, RunAgainstItselfPassesAndReportIsDeterministic) {
   base = run;
   ASSERT_EQ(check().exit_code, 0) << out.str();
-  const std::string first = talus::io::read_file(run / "check.json");
+  const std::string first = talus::io::read_file(run / ".check" / "check.json");
   ASSERT_EQ(check().exit_code, 0);  // the report of the first check is not compared
-  EXPECT_EQ(first, talus::io::read_file(run / "check.json"));
+  EXPECT_EQ(first, talus::io::read_file(run / ".check" / "check.json"));
 }
 
 // --- one difference each ----------------------------------------------------------------------
@@ -206,16 +207,16 @@ TEST_F(Check, CsvValueChangedBy1e3Fails) {
   ASSERT_TRUE(v[0].time);
   EXPECT_NEAR(*v[0].time, 0.05, 1e-15);
   EXPECT_NEAR(*v[0].abs_diff, 1e-3, 1e-12);
-  for (const char* s : {"free-motion/modified", "free-motion/modified/timeseries.csv", "column y", "t=0.05"})
+  for (const char* s : {"free-motion/modified", "free-motion/modified/timeseries.csv y", "t=0.05", "0.001 m"})
     EXPECT_NE(v[0].message.find(s), std::string::npos) << s << " not in: " << v[0].message;
   EXPECT_NE(out.str().find(v[0].message), std::string::npos);  // printed in the terminal summary
-  const json j = read_json(run / "check.json");
+  const json j = read_json(run / ".check" / "check.json");
   EXPECT_EQ(j["result"], "fail");
   bool found = false;
   for (const auto& d : j["differences"])
     if (d["kind"] == "value")
       found = d["case"] == "free-motion/modified" && d["file"] == "free-motion/modified/timeseries.csv" &&
-              d["column"] == "y" && std::fabs(d["time"].get<double>() - 0.05) < 1e-15;
+              d["quantity"] == "y" && d["unit"] == "m" && std::fabs(d["time"].get<double>() - 0.05) < 1e-15;
   EXPECT_TRUE(found) << j.dump(1);
   // the other case and the other columns still pass
   for (const auto& c : r.columns) EXPECT_EQ(c.pass, c.case_id != "free-motion/modified" || c.column != "y");
@@ -236,7 +237,7 @@ TEST_F(Check, ImageWithChangedBlockFailsAndWritesTriplet) {
   EXPECT_EQ(*v[0].total_pixels, kW * kH);
   EXPECT_NE(v[0].message.find("400 of 10000 pixels"), std::string::npos) << v[0].message;
   // actual, expected and diff images, decoded back
-  const fs::path stem = run / "check/free-motion/classical/frames/t0.050-front";
+  const fs::path stem = run / ".check/free-motion/classical/frames/t0.050-front";
   tc::Image actual = tc::read_png(stem.string() + "-actual.png");
   tc::Image expected = tc::read_png(stem.string() + "-expected.png");
   tc::Image diff = tc::read_png(stem.string() + "-diff.png");
@@ -246,15 +247,15 @@ TEST_F(Check, ImageWithChangedBlockFailsAndWritesTriplet) {
   EXPECT_EQ(px(15, 35)[0], 255);
   EXPECT_EQ(px(15, 35)[1], 0);  // red inside the block
   EXPECT_EQ(px(80, 80)[0], px(80, 80)[1]);  // grey outside
-  const json j = read_json(run / "check.json");
+  const json j = read_json(run / ".check" / "check.json");
   bool listed = false;
   for (const auto& d : j["differences"])
     if (d["kind"] == "image")
       listed = d["case"] == "free-motion/classical" && d["file"] == "free-motion/classical/frames/t0.050-front.png" &&
                d["bad_pixels"] == 400 && d["total_pixels"] == kW * kH;
   EXPECT_TRUE(listed) << j.dump(1);
-  const std::string html = talus::io::read_file(run / "check.html");
-  EXPECT_NE(html.find("<img src=\"check/free-motion/classical/frames/t0.050-front-diff.png\""), std::string::npos);
+  const std::string html = talus::io::read_file(run / ".check" / "check.html");
+  EXPECT_NE(html.find("<img src=\"free-motion/classical/frames/t0.050-front-diff.png\""), std::string::npos);
 }
 
 TEST_F(Check, MissingCaseFails) {
@@ -321,9 +322,14 @@ TEST_F(Check, ModelChangeFails) {
   write_json(run / "free-motion/classical/model.json", m);
   tc::Result r = check();
   EXPECT_EQ(r.exit_code, 1);
-  auto v = of(r, "model");
+  auto v = of(r, "input");
   ASSERT_EQ(v.size(), 1u);
-  EXPECT_EQ(v[0].column, "/gravity_m_s2/2");
+  EXPECT_EQ(v[0].column, "model/gravity_m_s2/2");
+  EXPECT_EQ(v[0].old_value, json(-9.81));
+  EXPECT_EQ(v[0].new_value, json(-9.8));
+  ASSERT_NE(r.find_case("free-motion/classical"), nullptr);
+  EXPECT_EQ(r.find_case("free-motion/classical")->status, "input changed");
+  EXPECT_EQ(r.find_case("free-motion/modified")->status, "pass");
 }
 
 // --- tolerance edges ---------------------------------------------------------------------------
@@ -367,7 +373,7 @@ TEST_F(Check, CheckFileWidensAColumnClass) {
 TEST_F(Check, CheckFileUnknownKeyIsRejectedWithItsPath) {
   talus::io::write_file(root / "bad.json", "{\n  \"timeseries\": {\"clases\": {}}\n}\n");
   tc::Result r = check(root / "bad.json");
-  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.exit_code, 65);
   EXPECT_NE(r.error.find("bad.json:2:"), std::string::npos) << r.error;
   EXPECT_NE(r.error.find("/timeseries/clases"), std::string::npos) << r.error;
   EXPECT_NE(err.str().find("unknown key \"clases\""), std::string::npos) << err.str();
@@ -443,7 +449,8 @@ TEST_F(Check, CounterPlus15PercentWarns) {
   EXPECT_EQ(v[0].severity, "warn");
   EXPECT_EQ(v[0].column, "nfe");
   EXPECT_NE(v[0].message.find("+15.0%"), std::string::npos) << v[0].message;
-  EXPECT_EQ(r.cases[0].status, "warn");
+  EXPECT_EQ(r.cases[0].status, "pass");
+  EXPECT_NE(r.cases[0].worst.find("warning"), std::string::npos) << r.cases[0].worst;
 }
 
 TEST_F(Check, CounterPlus30PercentFails) {
@@ -471,33 +478,33 @@ TEST_F(Check, CostEntryAndWallTime) {
 }
 
 // --- unreadable input --------------------------------------------------------------------------
-TEST_F(Check, MissingBaselineExits2) {
+TEST_F(Check, MissingBaselineExits66) {
   base = root / "nowhere";
   tc::Result r = check();
-  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.exit_code, 66);
   EXPECT_NE(err.str().find("nowhere"), std::string::npos) << err.str();
 }
 
-TEST_F(Check, CorruptBaselineManifestExits2NamingTheFile) {
+TEST_F(Check, CorruptBaselineManifestExits65NamingTheFile) {
   talus::io::write_file(base / "manifest.json", "{\"cases\": [\n");
   tc::Result r = check();
-  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.exit_code, 65);
   EXPECT_NE(r.error.find((base / "manifest.json").string()), std::string::npos) << r.error;
 }
 
-TEST_F(Check, MalformedBaselineCsvExits2NamingFileAndLine) {
+TEST_F(Check, MalformedBaselineCsvExits65NamingFileAndLine) {
   std::string s = talus::io::read_file(base / "free-motion/classical/timeseries.csv");
   s.replace(s.find('\n', s.find('\n') + 1) + 1, 1, "x");  // line 3 starts with garbage
   talus::io::write_file(base / "free-motion/classical/timeseries.csv", s);
   tc::Result r = check();
-  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.exit_code, 65);
   EXPECT_NE(r.error.find("timeseries.csv:3"), std::string::npos) << r.error;
 }
 
-TEST_F(Check, CorruptBaselinePngExits2) {
+TEST_F(Check, CorruptBaselinePngExits65) {
   talus::io::write_file(base / "free-motion/classical/frames/t0.050-front.png", "not a png");
   tc::Result r = check();
-  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.exit_code, 65);
   EXPECT_NE(r.error.find("t0.050-front.png"), std::string::npos) << r.error;
 }
 
@@ -547,7 +554,7 @@ TEST_F(Check, VideoFramesAreDecodedAndCompared) {
     EXPECT_EQ(d.file, "free-motion/classical/video.mp4");
     EXPECT_GT(*d.bad_pixels, 1000);
   }
-  EXPECT_TRUE(fs::exists(run / "check/free-motion/classical/video.mp4-f00019-diff.png"));
+  EXPECT_TRUE(fs::exists(run / ".check/free-motion/classical/video.mp4-f00019-diff.png"));
 
   tc::testing::write_mp4(run / "free-motion/classical/video.mp4", moving_frames(15, false));
   r = check();
@@ -556,11 +563,11 @@ TEST_F(Check, VideoFramesAreDecodedAndCompared) {
   EXPECT_NE(of(r, "video_frames")[0].message.find("15 frames, baseline 20"), std::string::npos);
 }
 
-TEST_F(Check, CorruptVideoExits2NamingTheFile) {
+TEST_F(Check, CorruptVideoExits65NamingTheFile) {
   tc::testing::write_mp4(base / "free-motion/classical/video.mp4", moving_frames(4, false));
   talus::io::write_file(run / "free-motion/classical/video.mp4", "not a video at all");
   tc::Result r = check();
-  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.exit_code, 65);
   EXPECT_NE(r.error.find((run / "free-motion/classical/video.mp4").string()), std::string::npos) << r.error;
 }
 
@@ -595,6 +602,7 @@ TEST_F(Check, UpdateWritesTheBaselineAndListsChanges) {
   EXPECT_EQ(check().exit_code, 1);
   std::ostringstream listing;
   o.out = &listing;
+  o.verbose = true;
   u = tc::update_baseline(o);
   ASSERT_EQ(u.exit_code, 0) << err.str();
   EXPECT_EQ(u.added, std::vector<std::string>{"free-motion/modified/video.mp4"});
@@ -612,14 +620,26 @@ TEST_F(Check, FailedUpdateLeavesTheOldBaseline) {
   o.baseline_dir = base;
   o.out = &out;
   o.err = &err;
-  EXPECT_EQ(tc::update_baseline(o).exit_code, 2);
+  EXPECT_EQ(tc::update_baseline(o).exit_code, 66);
   EXPECT_EQ(talus::io::read_file(base / "free-motion/classical/timeseries.csv"), before);
-  // a case file that cannot be read half way through the copy
+  // a write that fails half way through the copy (file size limit, as on a full disk), in a child
   make_run(run);
-  fs::remove(run / "free-motion/modified/model.json");
-  fs::create_directories(run / "free-motion/modified/model.json");  // unreadable as a file, even for root
-  EXPECT_EQ(tc::update_baseline(o).exit_code, 2);
-  EXPECT_NE(err.str().find("model.json"), std::string::npos) << err.str();
+  fflush(nullptr);
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    struct rlimit lim{2000, 2000};
+    ::setrlimit(RLIMIT_FSIZE, &lim);
+    std::ostringstream o2, e2;
+    o.out = &o2;
+    o.err = &e2;
+    const int code = tc::update_baseline(o).exit_code;
+    std::fprintf(stderr, "%s", e2.str().c_str());
+    std::_Exit(code);
+  }
+  int st = 0;
+  ::waitpid(pid, &st, 0);
+  ASSERT_TRUE(WIFEXITED(st));
+  EXPECT_EQ(WEXITSTATUS(st), 74);
   EXPECT_EQ(talus::io::read_file(base / "free-motion/classical/timeseries.csv"), before);
   EXPECT_TRUE(fs::is_regular_file(base / "free-motion/modified/model.json"));
   for (const auto& e : fs::directory_iterator(root))  // no staging folder left behind
@@ -637,9 +657,10 @@ TEST_F(Check, TalusBinaryExitCodes) {
   EXPECT_EQ(run_binary("check " + run.string() + " --baseline " + base.string()), 0);
   bump_csv(csv("free-motion/classical"), "x", 0.05, 1e-3);
   EXPECT_EQ(run_binary("check " + run.string() + " --baseline " + base.string()), 1);
-  EXPECT_EQ(run_binary("check " + run.string()), 2);  // no --baseline
-  EXPECT_EQ(run_binary("check " + run.string() + " --baseline " + base.string() + " --bogus"), 2);
-  EXPECT_EQ(run_binary("check " + run.string() + " --baseline " + (root / "none").string()), 2);
+  EXPECT_EQ(run_binary("check " + run.string()), 64);  // no --baseline
+  EXPECT_EQ(run_binary("check " + run.string() + " --baseline " + base.string() + " --bogus"), 64);
+  EXPECT_EQ(run_binary("check " + run.string() + " --baseline " + base.string() + " --verbose"), 64);
+  EXPECT_EQ(run_binary("check " + run.string() + " --baseline " + (root / "none").string()), 66);
   EXPECT_EQ(run_binary("check --update " + run.string() + " --baseline " + (root / "b2").string()), 0);
   EXPECT_EQ(run_binary("check " + run.string() + " --baseline " + (root / "b2").string()), 0);
 }

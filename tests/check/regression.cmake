@@ -24,7 +24,7 @@ if(NOT DETERMINISM)
                   RESULT_VARIABLE rc)
   if(NOT rc EQUAL 0)
     message(FATAL_ERROR "talus check ${OUT}/a --baseline tests/baselines/regression exited with ${rc}: "
-                        "see ${OUT}/a/check.html; if the change is intended, refresh the baseline with\n"
+                        "see ${OUT}/a/.check/check.html; if the change is intended, refresh the baseline with\n"
                         "  talus check --update ${OUT}/a --baseline ${SRC}/tests/baselines/regression")
   endif()
   return()
@@ -58,6 +58,6 @@ file(WRITE "${OUT}/zero.json" [[{
 execute_process(COMMAND "${TALUS}" check "${OUT}/b" --baseline "${OUT}/a" --check-file "${OUT}/zero.json"
                 RESULT_VARIABLE rc)
 if(NOT rc EQUAL 0)
-  message(FATAL_ERROR "the two runs differ with zero tolerances (exit ${rc}): see ${OUT}/b/check.html")
+  message(FATAL_ERROR "the two runs differ with zero tolerances (exit ${rc}): see ${OUT}/b/.check/check.html")
 endif()
 message(STATUS "${n} CSV files byte-identical, every image and video frame pixel-identical")
