@@ -507,7 +507,8 @@ struct Checker {
       const int ca = A.column(name);
       if (ca < 0 || std::find(key.begin(), key.end(), name) != key.end()) continue;
       const Tolerance tol = tolerance_for(settings, name, run_rtol, run_atol);
-      const std::string unit = unit_of(name);
+      // a one-letter column of a figure's long table (x, y) is not a coordinate: no unit
+      const std::string unit = name.size() > 2 ? unit_of(name) : "";
       double worst = -1;
       Difference d;
       long long bad = 0;
@@ -928,7 +929,7 @@ struct Checker {
       auto rank = [](const std::string& s) { return s == "fail" ? 3 : s == "moved" ? 2 : s == "warn" ? 1 : 0; };
       for (auto& d : result.differences) {
         if (d.case_id != id || d.kind == "input" || d.kind == "missing_case" || d.kind == "extra_case") continue;
-        if (follows && d.severity == "fail") d.severity = "moved";
+        if (follows && (d.severity == "fail" || (d.severity == "warn" && d.kind != "unknown_kind"))) d.severity = "moved";
         if (d.severity == "info" || d.severity == "intended") continue;
         if (!worst || rank(d.severity) > rank(worst->severity) || (rank(d.severity) == rank(worst->severity) && d.score > worst->score))
           worst = &d;

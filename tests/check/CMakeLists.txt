@@ -14,5 +14,9 @@ if(TARGET talus AND EXISTS ${PROJECT_SOURCE_DIR}/tests/baselines/regression/mani
            COMMAND ${CMAKE_COMMAND} -DTALUS=$<TARGET_FILE:talus> -DSRC=${PROJECT_SOURCE_DIR}
                    -DOUT=${CMAKE_CURRENT_BINARY_DIR}/regression-determinism -DDETERMINISM=ON
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/regression.cmake)
-  set_tests_properties(check.regression_baseline check.regression_determinism PROPERTIES TIMEOUT 600 RUN_SERIAL ON)
+  add_test(NAME check.damper_input_change
+           COMMAND ${CMAKE_COMMAND} -DTALUS=$<TARGET_FILE:talus> -DSRC=${PROJECT_SOURCE_DIR}
+                   -DOUT=${CMAKE_CURRENT_BINARY_DIR}/damper-input-change -P ${CMAKE_CURRENT_SOURCE_DIR}/damper.cmake)
+  set_tests_properties(check.regression_baseline check.regression_determinism check.damper_input_change
+                       PROPERTIES TIMEOUT 600 RUN_SERIAL ON)
 endif()
