@@ -670,7 +670,7 @@ struct Checker {
   // matched by name; an element disabled on both sides (or on the only side that has it) is ignored
   void input_diff(const json& a, const json& b, const std::string& path, const std::string& id, const std::string& file) {
     auto change = [&](const json& old_v, const json& new_v, const std::string& p) {
-      auto& d = add("fail", "input", id, file, "input " + p + ": " + value_text(old_v) + " -> " + value_text(new_v));
+      auto& d = add("fail", "input", id, file, file + " input " + p + ": " + value_text(old_v) + " -> " + value_text(new_v));
       d.column = p;
       d.old_value = old_v;
       d.new_value = new_v;

@@ -6,6 +6,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <functional>
+#include <set>
 #include <sstream>
 #include <string>
 #include <sys/resource.h>
@@ -663,6 +665,451 @@ TEST_F(Check, TalusBinaryExitCodes) {
   EXPECT_EQ(run_binary("check " + run.string() + " --baseline " + (root / "none").string()), 66);
   EXPECT_EQ(run_binary("check --update " + run.string() + " --baseline " + (root / "b2").string()), 0);
   EXPECT_EQ(run_binary("check " + run.string() + " --baseline " + (root / "b2").string()), 0);
+}
+
+
+// --- every file kind: one small change of that kind fails, naming file, case and quantity ---------
+// the files a real run holds besides the time series (docs/LAYOUT.md), added to both synthetic runs
+void add_more_files(const fs::path& dir) {
+  for (size_t k = 0; k < kCases.size(); ++k) {
+    const fs::path cdir = dir / kCases[k];
+    // poses.csv: two bodies (a position and Euler parameters each) and one joint point
+    std::string poses = "t,toes.x,toes.y,toes.z,toes.e0,toes.e1,toes.e2,toes.e3,main_foot.x,main_foot.y,main_foot.z,"
+                        "main_foot.e0,main_foot.e1,main_foot.e2,main_foot.e3,ankle.Pj.x,ankle.Pj.y,ankle.Pj.z\n";
+    for (int i = 0; i < kRows; ++i) {
+      const double t = 0.01 * i, a = 0.2 * t + 0.1 * static_cast<double>(k);  // rotation about y
+      poses += fmt(t) + "," + fmt(0.2 + t) + ",0," + fmt(0.03 - t * t) + "," + fmt(std::cos(a / 2)) + ",0," +
+               fmt(std::sin(a / 2)) + ",0," + fmt(0.09 + 0.5 * t) + ",0.001," + fmt(0.05) + "," + fmt(std::cos(a)) + ",0," +
+               fmt(std::sin(a)) + ",0,0.06,0,0.09\n";
+    }
+    talus::io::write_file(cdir / "poses.csv", poses);
+    // OpenSim storage and motion files
+    for (const char* f : {"timeseries.sto", "kinematics.mot"}) {
+      std::string sto = std::string(f[0] == 't' ? "timeseries" : "kinematics") + "\nversion=1\nnRows=" +
+                        std::to_string(kRows) + "\nnColumns=3\ninDegrees=yes\nendheader\ntime\tx\tlatitude_deg\n";
+      for (int i = 0; i < kRows; ++i)
+        sto += fmt(0.01 * i) + "\t" + fmt(value(1, 0.01 * i, k)) + "\t" + fmt(value(11, 0.01 * i, k)) + "\n";
+      talus::io::write_file(cdir / f, sto);
+    }
+    tc::testing::write_mp4(cdir / "video.mp4", moving_frames(8, false));
+  }
+  // claims (findings.json), with a verdict and numbers per claim
+  json claims = {{"findings", json::array()}};
+  claims["findings"].push_back({{"id", "F1"}, {"statement", "the modified joint moves more mediolaterally"},
+                                {"verdict", "confirmed"}, {"numbers", {{"ratio", 1.3231643414}, {"range_m", 0.0150837}}}});
+  claims["findings"].push_back({{"id", "F2"}, {"verdict", "not confirmed"}, {"numbers", {{"ratio", 0.25}}}});
+  write_json(dir / "findings.json", claims);
+  // a keyed tidy table, as the sweep writes it
+  std::string sweep = "study,case,label,peak_latitude_deg,energy_J\n";
+  for (size_t k = 0; k < kCases.size(); ++k) {
+    const std::string& id = kCases[k];
+    sweep += id.substr(0, id.find('/')) + "," + id.substr(id.find('/') + 1) + ",\"case, " + std::to_string(k) + "\"," +
+             fmt(10.5 + static_cast<double>(k)) + "," + fmt(0.25 * static_cast<double>(k + 1)) + "\n";
+  }
+  talus::io::write_file(dir / "sweep.csv", sweep);
+}
+
+std::string replace_once(std::string s, const std::string& from, const std::string& to) {
+  const size_t at = s.find(from);
+  if (at != std::string::npos) s.replace(at, from.size(), to);
+  return s;
+}
+void edit(const fs::path& p, const std::string& from, const std::string& to) {
+  const std::string s = talus::io::read_file(p);
+  ASSERT_NE(s.find(from), std::string::npos) << from << " not in " << p;
+  talus::io::write_file(p, replace_once(s, from, to));
+}
+// adds `delta` to `column` of a CSV with text cells (keeps every other byte)
+void nudge_csv(const fs::path& p, const std::string& column, double delta, int from_row = 0) {
+  talus::io::Table t = talus::io::read_csv(p);
+  const int c = t.column(column);
+  ASSERT_GE(c, 0) << column;
+  for (size_t i = static_cast<size_t>(from_row); i < t.rows.size(); ++i) t.rows[i][static_cast<size_t>(c)] += delta;
+  write_table(p, t);
+}
+
+struct Mutation {
+  std::string kind;      // the registry's file kind it exercises
+  std::string name;
+  std::function<void(const fs::path& run)> apply;
+  std::string case_id;   // expected case of the difference ("" for the run's own files)
+  std::string file;      // expected file, relative to the run folder
+  std::string quantity;  // expected quantity (Difference::column)
+};
+
+std::vector<Mutation> mutations() {
+  const std::string c = "free-motion/modified";
+  return {
+      {"model", "a force parameter", [](const fs::path& r) {
+         json m = read_json(r / "free-motion/modified/model.json");
+         m["forces"] = json::array({{{"name", "damper"}, {"enabled", true}, {"coefficient_N_m_s", 0.570}}});
+         write_json(r / "free-motion/modified/model.json", m);
+       }, c, c + "/model.json", "model/forces"},
+      {"timeseries", "one value by 1e-3", [](const fs::path& r) { bump_csv(r / "free-motion/modified/timeseries.csv", "y", 0.05, 1e-3); },
+       c, c + "/timeseries.csv", "y"},
+      {"poses", "the toes moved 1 mm for half the run",
+       [](const fs::path& r) { nudge_csv(r / "free-motion/modified/poses.csv", "toes.x", 1e-3, kRows / 2); },
+       c, c + "/poses.csv", "toes position"},
+      {"poses", "the main foot turned 0.01 degree", [](const fs::path& r) {
+         talus::io::Table t = talus::io::read_csv(r / "free-motion/modified/poses.csv");
+         const double d = 0.01 * M_PI / 180 / 2;  // half angle
+         for (auto& row : t.rows) {
+           const double w = row[t.column("main_foot.e0")], y = row[t.column("main_foot.e2")];
+           row[t.column("main_foot.e0")] = w * std::cos(d) - y * std::sin(d);
+           row[t.column("main_foot.e2")] = w * std::sin(d) + y * std::cos(d);
+         }
+         write_table(r / "free-motion/modified/poses.csv", t);
+       }, c, c + "/poses.csv", "main_foot orientation"},
+      {"opensim", "the .sto header", [](const fs::path& r) { edit(r / "free-motion/modified/timeseries.sto", "inDegrees=yes", "inDegrees=no"); },
+       c, c + "/timeseries.sto", "inDegrees"},
+      {"opensim", "a .mot column", [](const fs::path& r) {
+         const fs::path p = r / "free-motion/modified/kinematics.mot";
+         std::string s = talus::io::read_file(p);
+         const size_t line = s.find('\n', s.find("endheader") + 30) + 1;  // the second row
+         const size_t tab = s.find('\t', s.find('\t', line) + 1) + 1;     // its third cell
+         s.replace(tab, s.find('\n', tab) - tab, fmt(99.0));
+         talus::io::write_file(p, s);
+       }, c, c + "/kinematics.mot", "latitude_deg"},
+      {"image", "a block of pixels", [](const fs::path& r) {
+         tc::Image im = tc::read_png(r / "free-motion/modified/frames/t0.050-front.png");
+         for (int y = 30; y < 50; ++y)
+           for (int x = 10; x < 30; ++x) im.pixels[(y * kW + x) * 4 + 1] ^= 0x80;
+         talus::io::write_file(r / "free-motion/modified/frames/t0.050-front.png", tc::encode_png(im));
+       }, c, c + "/frames/t0.050-front.png", "pixels"},
+      {"video", "the last frames", [](const fs::path& r) {
+         tc::testing::write_mp4(r / "free-motion/modified/video.mp4", moving_frames(8, true));
+       }, c, c + "/video.mp4", "frame 7"},
+      {"manifest", "a counter +30%", [](const fs::path& r) {
+         json m = read_json(r / "manifest.json");
+         m["cases"][1]["counters"]["nsteps"] = m["cases"][1]["counters"]["nsteps"].get<int>() * 13 / 10;
+         write_json(r / "manifest.json", m);
+       }, c, "manifest.json", "nsteps"},
+      {"claims", "a verdict flipped", [](const fs::path& r) { edit(r / "findings.json", "\"not confirmed\"", "\"confirmed\""); },
+       "", "findings.json", "F2/verdict"},
+      {"claims", "a number nudged by 1e-4", [](const fs::path& r) {
+         json j = read_json(r / "findings.json");
+         j["findings"][0]["numbers"]["ratio"] = 1.3231643414 * (1 + 1e-4);
+         write_json(r / "findings.json", j);
+       }, "", "findings.json", "F1/numbers/ratio"},
+      {"table", "a sweep.csv cell", [](const fs::path& r) { edit(r / "sweep.csv", fmt(11.5), fmt(11.5001)); },
+       "", "sweep.csv", "peak_latitude_deg"},
+  };
+}
+
+class Kinds : public Check {
+ protected:
+  void SetUp() override {
+    Check::SetUp();
+    add_more_files(run);
+    fs::remove_all(base);
+    fs::copy(run, base, fs::copy_options::recursive);
+  }
+};
+
+TEST_F(Kinds, UnchangedRunPassesAndEveryFileHasAKind) {
+  tc::Result r = check();
+  EXPECT_EQ(r.exit_code, 0) << out.str();
+  EXPECT_EQ(r.warnings(), 0) << out.str();
+  for (const auto& f : {"poses.csv", "timeseries.sto", "kinematics.mot", "video.mp4", "model.json"})
+    EXPECT_NE(tc::kind_of(f, true), nullptr) << f;
+  for (const auto& f : {"findings.json", "sweep.csv", "manifest.json", "run.log"}) EXPECT_NE(tc::kind_of(f, false), nullptr) << f;
+  // run.log is not compared by design, and says so
+  ASSERT_EQ(r.not_compared.size(), 1u);
+  EXPECT_EQ(r.not_compared[0].file, "run.log");
+  EXPECT_FALSE(r.not_compared[0].reason.empty());
+  for (const auto& c : r.cases) EXPECT_EQ(c.status, "pass") << c.case_id;
+}
+
+TEST_F(Kinds, EveryComparedKindHasAMutationTest) {
+  std::set<std::string> covered;
+  for (const auto& m : mutations()) covered.insert(m.kind);
+  for (const auto& k : tc::file_kinds())
+    if (k.compared) {
+      EXPECT_TRUE(covered.count(k.name)) << "no mutation test for file kind " << k.name;
+    }
+}
+
+TEST_F(Kinds, EachMutationFailsNamingFileCaseAndQuantity) {
+  const fs::path pristine = root / "pristine";
+  fs::copy(run, pristine, fs::copy_options::recursive);
+  for (const auto& m : mutations()) {
+    SCOPED_TRACE(m.kind + ": " + m.name);
+    fs::remove_all(run);
+    fs::copy(pristine, run, fs::copy_options::recursive);
+    m.apply(run);
+    out.str("");
+    tc::Result r = check();
+    EXPECT_EQ(r.exit_code, 1) << out.str();
+    bool named = false;
+    for (const auto& d : r.differences)
+      if ((d.severity == "fail" || d.severity == "moved") && d.file == m.file && d.case_id == m.case_id &&
+          d.column.rfind(m.quantity, 0) == 0) {
+        named = true;
+        EXPECT_NE(d.message.find(m.file), std::string::npos) << d.message;
+        if (!m.case_id.empty()) {
+          EXPECT_NE(d.message.find(m.case_id), std::string::npos) << d.message;
+        }
+      }
+    EXPECT_TRUE(named) << out.str();
+    // only the changed case is flagged; the other passes
+    const tc::CaseReport* other = r.find_case("free-motion/classical");
+    ASSERT_NE(other, nullptr);
+    EXPECT_EQ(other->status, "pass") << other->worst;
+    const tc::CaseReport* hit = r.find_case(m.case_id.empty() ? "(run)" : m.case_id);
+    ASSERT_NE(hit, nullptr);
+    EXPECT_EQ(hit->status, m.kind == "model" ? "input changed" : "regression") << hit->worst;
+    EXPECT_NE(out.str().find(m.file), std::string::npos) << out.str();
+  }
+}
+
+TEST_F(Kinds, PoseToleranceIsALengthAndAnAngle) {
+  // 0.5 um: inside a 1 um length tolerance, outside the default (1e-8 m)
+  nudge_csv(run / "free-motion/modified/poses.csv", "toes.z", 5e-7);
+  EXPECT_EQ(check().exit_code, 1);
+  talus::io::write_file(root / "len.json", R"({"poses": {"length_atol_m": 1e-6, "length_rtol": 0}})");
+  EXPECT_EQ(check(root / "len.json").exit_code, 0) << out.str();
+  // the rotation angle of a 0.01 degree turn is measured as 0.01 degree
+  fs::remove_all(run);
+  fs::copy(base, run, fs::copy_options::recursive);
+  for (const auto& m : mutations())
+    if (m.quantity == "main_foot orientation") m.apply(run);
+  tc::Result r = check();
+  bool found = false;
+  for (const auto& c : r.columns)
+    if (c.case_id == "free-motion/modified" && c.column == "main_foot orientation") {
+      found = true;
+      EXPECT_NEAR(c.abs_diff, 0.01, 1e-6);
+      EXPECT_EQ(c.unit, "deg");
+    }
+  EXPECT_TRUE(found);
+}
+
+TEST_F(Kinds, UnknownFileKindIsReportedAndComparedByBytes) {
+  talus::io::write_file(run / "free-motion/modified/notes.xyz", "a");
+  talus::io::write_file(base / "free-motion/modified/notes.xyz", "a");
+  tc::Result r = check();
+  EXPECT_EQ(r.exit_code, 0);
+  ASSERT_EQ(of(r, "unknown_kind").size(), 1u);
+  EXPECT_EQ(of(r, "unknown_kind")[0].file, "free-motion/modified/notes.xyz");
+  talus::io::write_file(run / "free-motion/modified/notes.xyz", "b");
+  r = check();
+  EXPECT_EQ(r.exit_code, 1);
+  ASSERT_EQ(of(r, "bytes").size(), 1u);
+  EXPECT_EQ(r.find_case("free-motion/modified")->status, "regression");
+}
+
+TEST_F(Kinds, SweepRowsAreMatchedByCaseNotByPosition) {
+  // the same rows in another order: same table
+  const std::string s = talus::io::read_file(run / "sweep.csv");
+  const size_t l1 = s.find('\n') + 1, l2 = s.find('\n', l1) + 1;
+  talus::io::write_file(run / "sweep.csv", s.substr(0, l1) + s.substr(l2) + s.substr(l1, l2 - l1));
+  EXPECT_EQ(check().exit_code, 0) << out.str();
+  // a row of a case that is not in the baseline
+  talus::io::write_file(run / "sweep.csv", s + "free-motion,extra,x,1,2\n");
+  tc::Result r = check();
+  EXPECT_EQ(r.exit_code, 1);
+  ASSERT_EQ(of(r, "row").size(), 1u);
+  EXPECT_NE(of(r, "row")[0].message.find("free-motion/extra"), std::string::npos) << of(r, "row")[0].message;
+}
+
+TEST_F(Kinds, DisabledElementsAreIgnoredAndIntendedChangesPass) {
+  auto set_forces = [&](const fs::path& dir, const std::string& id, double c, bool enabled) {
+    json m = read_json(dir / id / "model.json");
+    m["forces"] = json::array({{{"name", "gravity"}, {"enabled", true}},
+                               {{"name", "damper"}, {"enabled", enabled}, {"coefficient_N_m_s", c}}});
+    write_json(dir / id / "model.json", m);
+  };
+  for (const auto& d : {base, run}) {
+    set_forces(d, "free-motion/classical", 0.568, false);
+    set_forces(d, "free-motion/modified", 0.568, true);
+  }
+  ASSERT_EQ(check().exit_code, 0) << out.str();
+  // the coefficient changes in both cases; it acts only where the damper is enabled
+  set_forces(run, "free-motion/classical", 0.570, false);
+  set_forces(run, "free-motion/modified", 0.570, true);
+  bump_csv(csv("free-motion/modified"), "x", 0.05, 1e-4);  // the result that follows
+  tc::Result r = check();
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.find_case("free-motion/classical")->status, "pass");
+  const tc::CaseReport* m = r.find_case("free-motion/modified");
+  EXPECT_EQ(m->status, "input changed");
+  ASSERT_EQ(m->inputs.size(), 1u);
+  EXPECT_EQ(m->inputs[0], "model/forces/damper/coefficient_N_m_s: 0.568 -> 0.57");
+  ASSERT_FALSE(m->moved.empty());
+  EXPECT_NE(m->moved[0].find("timeseries.csv x: largest deviation 0.0001 m"), std::string::npos) << m->moved[0];
+  EXPECT_NE(m->moved[0].find("× tolerance"), std::string::npos) << m->moved[0];
+  const json j = read_json(run / ".check/check.json");
+  bool found = false;
+  for (const auto& d : j["differences"])
+    if (d["kind"] == "input") found = d["old"] == 0.568 && d["new"] == 0.570 && d["case"] == "free-motion/modified";
+  EXPECT_TRUE(found);
+  // declared: passes
+  talus::io::write_file(root / "intended.json",
+                        R"({"intended_changes": [{"path": "model/forces/damper/coefficient_N_m_s", "value": 0.570}]})");
+  r = check(root / "intended.json");
+  EXPECT_EQ(r.exit_code, 0) << out.str();
+  EXPECT_EQ(r.find_case("free-motion/modified")->status, "pass");
+  EXPECT_TRUE(r.find_case("free-motion/modified")->intended);
+  // declared for another case only: the change in this case is not declared
+  talus::io::write_file(root / "other.json", R"({"intended_changes": [{"path": "model/forces/damper/coefficient_N_m_s",
+                                                  "value": 0.570, "cases": ["free-motion/classical"]}]})");
+  r = check(root / "other.json");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.find_case("free-motion/modified")->status, "input changed");
+  // an undeclared second change fails even with the first declared
+  set_forces(run, "free-motion/modified", 0.570, true);
+  json mm = read_json(run / "free-motion/modified/model.json");
+  mm["gravity_m_s2"][2] = -9.8;
+  write_json(run / "free-motion/modified/model.json", mm);
+  r = check(root / "intended.json");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.find_case("free-motion/modified")->status, "input changed");
+}
+
+TEST_F(Kinds, SettingsAreInputs) {
+  json m = read_json(run / "manifest.json");
+  m["cases"][0]["solver"]["rtol"] = 1e-8;
+  write_json(run / "manifest.json", m);
+  tc::Result r = check();
+  EXPECT_EQ(r.exit_code, 1);
+  const tc::CaseReport* c = r.find_case("free-motion/classical");
+  EXPECT_EQ(c->status, "input changed");
+  ASSERT_EQ(c->inputs.size(), 1u);
+  EXPECT_EQ(c->inputs[0], "settings/solver/rtol: 1e-10 -> 1e-08");
+}
+
+TEST_F(Kinds, SummaryIsOneLinePerCaseWorstFirst) {
+  nudge_csv(run / "free-motion/modified/poses.csv", "toes.x", 1e-3, kRows / 2);
+  check();
+  std::istringstream lines(out.str());
+  std::string first, second, third;
+  std::getline(lines, first);  // the command
+  std::getline(lines, second);
+  std::getline(lines, third);
+  EXPECT_EQ(second.rfind("regression", 0), 0u) << out.str();
+  EXPECT_NE(second.find("free-motion/modified"), std::string::npos);
+  EXPECT_NE(second.find("toes position"), std::string::npos) << second;
+  EXPECT_NE(second.find("0.001 m"), std::string::npos) << second;
+  EXPECT_EQ(third.rfind("pass", 0), 0u) << out.str();
+  // check.html: styled, with a plot of the failing series
+  const std::string html = talus::io::read_file(run / ".check/check.html");
+  EXPECT_NE(html.find("<header class=\"top\">"), std::string::npos);
+  EXPECT_NE(html.find("<svg"), std::string::npos);
+  EXPECT_NE(html.find("toes position"), std::string::npos);
+  EXPECT_NE(html.find("<polyline"), std::string::npos);
+}
+
+
+// --- talus's folders only ------------------------------------------------------------------------
+TEST_F(Check, UpdateRefusesAFolderThatIsNotTalussWith73BeforeAnyWork) {
+  tc::Options o;
+  o.run_dir = run;
+  o.out = &out;
+  o.err = &err;
+  // a folder of someone else's files
+  const fs::path theirs = root / "theirs";
+  talus::io::write_file(theirs / "notes.txt", "keep");
+  o.baseline_dir = theirs;
+  tc::UpdateResult u = tc::update_baseline(o);
+  EXPECT_EQ(u.exit_code, 73);
+  EXPECT_NE(u.error.find(theirs.string()), std::string::npos) << u.error;
+  EXPECT_EQ(talus::io::read_file(theirs / "notes.txt"), "keep");
+  EXPECT_EQ(std::distance(fs::directory_iterator(theirs), fs::directory_iterator()), 1);
+  // the runs' parent: holds run folders, but is not one
+  o.baseline_dir = root;
+  EXPECT_EQ(tc::update_baseline(o).exit_code, 73);
+  EXPECT_TRUE(fs::exists(run / "manifest.json"));
+  EXPECT_TRUE(fs::exists(base / "manifest.json"));
+  // a manifest.json that talus did not write
+  const fs::path other = root / "other";
+  talus::io::write_file(other / "manifest.json", R"({"cases": []})");
+  o.baseline_dir = other;
+  EXPECT_EQ(tc::update_baseline(o).exit_code, 73);
+  EXPECT_EQ(talus::io::read_file(other / "manifest.json"), R"({"cases": []})");
+  // a file
+  o.baseline_dir = theirs / "notes.txt";
+  EXPECT_EQ(tc::update_baseline(o).exit_code, 73);
+  for (const auto& e : fs::directory_iterator(root))  // no staging folder was made
+    EXPECT_EQ(e.path().filename().string().find(".staging"), std::string::npos) << e.path();
+  // an empty folder and a talus baseline are replaced
+  fs::create_directories(root / "empty");
+  o.baseline_dir = root / "empty";
+  EXPECT_EQ(tc::update_baseline(o).exit_code, 0) << err.str();
+  o.baseline_dir = base;
+  EXPECT_EQ(tc::update_baseline(o).exit_code, 0) << err.str();
+  if (fs::exists(TALUS_BINARY)) {
+    EXPECT_EQ(run_binary("check --update " + run.string() + " --baseline " + theirs.string()), 73);
+    EXPECT_EQ(talus::io::read_file(theirs / "notes.txt"), "keep");
+  }
+}
+
+TEST_F(Check, AStudyCalledCheckSurvivesTheCheck) {
+  const std::vector<std::string> cases = {"check/a", "free-motion/modified"};
+  fs::remove_all(run);
+  fs::remove_all(base);
+  make_run(run, cases);
+  make_run(base, cases);
+  const std::string before = talus::io::read_file(run / "check/a/timeseries.csv");
+  ASSERT_EQ(check().exit_code, 0) << out.str();
+  ASSERT_EQ(check().exit_code, 0) << out.str();  // twice: the second replaces the first report only
+  EXPECT_EQ(talus::io::read_file(run / "check/a/timeseries.csv"), before);
+  EXPECT_TRUE(fs::exists(run / "check/a/frames/t0.050-front.png"));
+  EXPECT_TRUE(fs::exists(run / ".check/check.json"));
+  // a .check folder that the checker did not write is not replaced
+  fs::remove_all(run / ".check");
+  talus::io::write_file(run / ".check/mine.txt", "keep");
+  tc::Result r = check();
+  EXPECT_EQ(r.exit_code, 73);
+  EXPECT_EQ(talus::io::read_file(run / ".check/mine.txt"), "keep");
+}
+
+TEST_F(Check, VerifyStillPassesAfterACheck) {
+  talus::io::write_file_list(run);  // as a real run's commit does
+  ASSERT_TRUE(talus::io::verify_run(run));
+  bump_csv(csv("free-motion/classical"), "x", 0.05, 0);  // rewrite, same values
+  talus::io::write_file_list(run);
+  tc::testing::write_mp4(base / "free-motion/classical/video.mp4", moving_frames(4, false));
+  tc::testing::write_mp4(run / "free-motion/classical/video.mp4", moving_frames(4, true));  // a failing video: image triplets
+  talus::io::write_file_list(run);
+  EXPECT_EQ(check().exit_code, 1);
+  EXPECT_TRUE(fs::exists(run / ".check/check.html"));
+  EXPECT_FALSE(fs::is_empty(run / ".check/free-motion"));
+  EXPECT_TRUE(talus::io::verify_run(run));
+  if (fs::exists(TALUS_BINARY)) {
+    EXPECT_EQ(run_binary("verify " + run.string()), 0);
+  }
+}
+
+TEST_F(Check, CheckFileErrorsAreReportedAllAtOnce) {
+  talus::io::write_file(root / "bad.json", "{\n  \"timeseries\": {\"clases\": {}, \"rtol_floor\": \"x\"},\n"
+                                            "  \"images\": {\"channel_tolerance\": 300},\n"
+                                            "  \"intended_changes\": [{\"path\": \"forces/x\"}]\n}\n");
+  tc::Result r = check(root / "bad.json");
+  EXPECT_EQ(r.exit_code, 65);
+  for (const char* s : {"bad.json:2:", "/timeseries/clases", "/timeseries/rtol_floor: expected a number, got a string",
+                        "bad.json:3:", "/images/channel_tolerance", "bad.json:4:", "/intended_changes/0/path",
+                        "expected a \"value\""})
+    EXPECT_NE(r.error.find(s), std::string::npos) << s << " not in:\n" << r.error;
+  EXPECT_GE(std::count(r.error.begin(), r.error.end(), '\n'), 4) << r.error;
+}
+
+TEST_F(Check, UpdatePrintsCountsByKindAndListsFilesOnlyWhenVerbose) {
+  tc::Options o;
+  o.run_dir = run;
+  o.baseline_dir = root / "nb";
+  o.out = &out;
+  o.err = &err;
+  ASSERT_EQ(tc::update_baseline(o).exit_code, 0);
+  EXPECT_NE(out.str().find("7 files (2 image, 1 manifest, 2 model, 2 timeseries)"), std::string::npos) << out.str();
+  EXPECT_EQ(out.str().find("added    "), std::string::npos) << out.str();
+  std::ostringstream v;
+  o.out = &v;
+  o.verbose = true;
+  bump_csv(csv("free-motion/classical"), "z", 0.02, 1e-3);
+  tc::UpdateResult u = tc::update_baseline(o);
+  ASSERT_EQ(u.exit_code, 0);
+  EXPECT_EQ(u.by_kind.at("timeseries"), 2);
+  EXPECT_NE(v.str().find("changed  free-motion/classical/timeseries.csv"), std::string::npos) << v.str();
 }
 
 }  // namespace
