@@ -5,9 +5,10 @@
 #include "check/checker.h"
 
 namespace talus::check {
-// one line per case (pass/warn/fail, worst item), then every failure and warning
+// one line per case (regression, missing, extra, input changed, pass*, pass; worst first) with its worst
+// quantity, then the details sorted by severity
 void print_summary(const Result& r, const Options& o, std::ostream& out);
-// RUN/check.json and RUN/check.html (the image triplets are already under RUN/check/)
+// RUN/.check/check.json and RUN/.check/check.html (the image triplets are already under RUN/.check/)
 void write_reports(const Result& r, const Options& o);
 std::string html_report(const Result& r, const Options& o);
 }  // namespace talus::check
