@@ -934,14 +934,34 @@ struct Checker {
         if (!worst || rank(d.severity) > rank(worst->severity) || (rank(d.severity) == rank(worst->severity) && d.score > worst->score))
           worst = &d;
       }
+      std::string first_moved;  // the worst moved quantity, short
       if (inputs) {
         std::vector<const ColumnReport*> moved;
         for (const auto& c : result.columns)
           if (c.case_id == id && !c.pass) moved.push_back(&c);
         std::stable_sort(moved.begin(), moved.end(), [](const ColumnReport* x, const ColumnReport* y) { return x->ratio > y->ratio; });
-        for (const auto* c : moved)
-          cr.moved.push_back(c->file + " " + c->column + ": largest deviation " + with_unit(c->abs_diff, c->unit) + " = " +
+        // one line per quantity: the same column in several files (timeseries.csv and .sto) is named once
+        std::vector<std::string> order;
+        std::map<std::string, std::pair<const ColumnReport*, std::string>> by_name;  // worst, the files
+        const std::string dir = id.empty() ? "" : (run.find(id) ? run.find(id)->dir + "/" : "");
+        for (const auto* c : moved) {
+          const std::string file = c->file.compare(0, dir.size(), dir) == 0 ? c->file.substr(dir.size()) : c->file;
+          auto it = by_name.find(c->column);
+          if (it == by_name.end()) {
+            order.push_back(c->column);
+            by_name[c->column] = {c, file};
+          } else {
+            it->second.second += ", " + file;
+          }
+        }
+        for (const auto& name : order) {
+          const auto& [c, files] = by_name[name];
+          if (first_moved.empty())
+            first_moved = name + " by " + with_unit(c->abs_diff, c->unit) + " (" + times_tol(c->ratio) + ")" +
+                          (order.size() > 1 ? " and " + std::to_string(order.size() - 1) + " more" : "");
+          cr.moved.push_back(name + " (" + files + "): largest deviation " + with_unit(c->abs_diff, c->unit) + " = " +
                              times_tol(c->ratio) + " at t=" + shortnum(c->time));
+        }
         for (const auto& d : result.differences)
           if (d.case_id == id && d.severity == "moved" && d.kind != "value") cr.moved.push_back(short_item(d));
       }
@@ -956,7 +976,7 @@ struct Checker {
         std::string w;
         for (const auto& in : cr.inputs) w += (w.empty() ? "" : "; ") + in;
         if (cr.inputs.size() > 3) w = cr.inputs[0] + "; " + cr.inputs[1] + "; ... (" + std::to_string(cr.inputs.size()) + " inputs)";
-        cr.worst = w + "; results moved: " + (cr.moved.empty() ? std::string("none") : cr.moved.front());
+        cr.worst = w + "; moved: " + (first_moved.empty() ? std::string("nothing beyond its tolerance") : first_moved);
       } else if (worst && worst->severity == "fail") {
         cr.status = "regression";
         cr.worst = short_item(*worst);
@@ -964,7 +984,8 @@ struct Checker {
         cr.status = "pass";
         cr.intended = inputs;
         if (inputs) {
-          cr.worst = "intended change " + cr.inputs.front() + "; results moved: " + (cr.moved.empty() ? std::string("none") : cr.moved.front());
+          cr.worst = "intended change " + cr.inputs.front() + "; moved: " +
+                     (first_moved.empty() ? std::string("nothing beyond its tolerance") : first_moved);
         } else if (worst) {
           cr.worst = (worst->severity == "moved" ? "moved with the inputs: " : "warning: ") + short_item(*worst);
         } else {

@@ -224,7 +224,11 @@ void print_summary(const Result& r, const Options& o, std::ostream& out) {
     char line[512];
     std::snprintf(line, sizeof line, "%-13s  %-*s  ", status_label(*c).c_str(), static_cast<int>(w), c->case_id.c_str());
     std::string worst = c->worst;
-    if (worst.size() > 160) worst = worst.substr(0, 157) + "...";
+    if (worst.size() > 170) {  // cut at a character boundary (UTF-8)
+      size_t cut = 167;
+      while (cut > 0 && (static_cast<unsigned char>(worst[cut]) & 0xC0) == 0x80) --cut;
+      worst = worst.substr(0, cut) + "...";
+    }
     out << line << worst << "\n";
   }
   std::string tally;

@@ -936,7 +936,7 @@ TEST_F(Kinds, DisabledElementsAreIgnoredAndIntendedChangesPass) {
   ASSERT_EQ(m->inputs.size(), 1u);
   EXPECT_EQ(m->inputs[0], "model/forces/damper/coefficient_N_m_s: 0.568 -> 0.57");
   ASSERT_FALSE(m->moved.empty());
-  EXPECT_NE(m->moved[0].find("timeseries.csv x: largest deviation 0.0001 m"), std::string::npos) << m->moved[0];
+  EXPECT_NE(m->moved[0].find("x (timeseries.csv): largest deviation 0.0001 m"), std::string::npos) << m->moved[0];
   EXPECT_NE(m->moved[0].find("× tolerance"), std::string::npos) << m->moved[0];
   const json j = read_json(run / ".check/check.json");
   bool found = false;
