@@ -159,7 +159,7 @@ struct Checker {
       std::string at = std::string(key) + "=" + shortnum(r.time);
       std::string m = file + " " + name + " at " + at + ": ";
       if (r.scalar) m += "run " + num(r.a) + ", baseline " + num(r.b) + ", ";
-      m += std::string(r.scalar ? "|a-b| " : cls == "orientations" ? "rotation " : "distance ") + with_unit(r.abs_diff, unit) +
+      m += std::string(r.scalar ? "|a-b| " : cls == "orientations" ? "angle " : "distance ") + with_unit(r.abs_diff, unit) +
            " = " + times_tol(r.ratio) + " (allowed " + with_unit(r.allowed, unit) + "); " + std::to_string(r.violations) +
            " of " + std::to_string(r.compared) + " instants outside";
       auto& d = add("fail", "value", id, file, m);
@@ -295,18 +295,39 @@ struct Checker {
         const std::string pre = name.substr(0, name.size() - 2);
         const std::string cs[3] = {pre + ".x", pre + ".y", pre + ".z"};
         if (!both(cs[0]) || !both(cs[1]) || !both(cs[2])) continue;
+        // a unit vector throughout the baseline (a joint axis) is a direction: compared by the angle between
+        bool unit = !pairs.empty();
+        for (const auto& [ra, rb] : pairs) {
+          double n2 = 0;
+          for (const auto& c : cs) n2 += B.rows[rb][col(B, c)] * B.rows[rb][col(B, c)];
+          unit = unit && std::fabs(std::sqrt(n2) - 1.0) < 1e-6;
+        }
         std::vector<double> dev, allowed;
         for (const auto& [ra, rb] : pairs) {
-          double d2 = 0, n2 = 0;
-          for (const auto& c : cs) {
-            const double x = A.rows[ra][col(A, c)], y = B.rows[rb][col(B, c)];
-            d2 += (x - y) * (x - y);
-            n2 += y * y;
+          double va[3], vb[3];
+          for (int k = 0; k < 3; ++k) {
+            va[k] = A.rows[ra][col(A, cs[k])];
+            vb[k] = B.rows[rb][col(B, cs[k])];
           }
-          dev.push_back(std::sqrt(d2));
-          allowed.push_back(len_atol + len_rtol * std::sqrt(n2));
+          if (unit) {
+            const double cx = va[1] * vb[2] - va[2] * vb[1], cy = va[2] * vb[0] - va[0] * vb[2], cz = va[0] * vb[1] - va[1] * vb[0];
+            const double dot = va[0] * vb[0] + va[1] * vb[1] + va[2] * vb[2];
+            dev.push_back(std::atan2(std::sqrt(cx * cx + cy * cy + cz * cz), dot) * 180.0 / kPi);
+            allowed.push_back(ang_atol_deg);
+          } else {
+            double d2 = 0, n2 = 0;
+            for (int k = 0; k < 3; ++k) {
+              d2 += (va[k] - vb[k]) * (va[k] - vb[k]);
+              n2 += vb[k] * vb[k];
+            }
+            dev.push_back(std::sqrt(d2));
+            allowed.push_back(len_atol + len_rtol * std::sqrt(n2));
+          }
         }
-        quantity(p.case_id, p.rel_a, pre + " position", "m", "positions", len_rtol, len_atol, t, {}, {}, dev, allowed);
+        if (unit)
+          quantity(p.case_id, p.rel_a, pre + " direction", "deg", "orientations", 0, ang_atol_deg, t, {}, {}, dev, allowed);
+        else
+          quantity(p.case_id, p.rel_a, pre + " position", "m", "positions", len_rtol, len_atol, t, {}, {}, dev, allowed);
         grouped.insert(cs, cs + 3);
       } else if (name.size() > 3 && name.compare(name.size() - 3, 3, ".e0") == 0) {
         const std::string pre = name.substr(0, name.size() - 3);

@@ -675,12 +675,13 @@ void add_more_files(const fs::path& dir) {
     const fs::path cdir = dir / kCases[k];
     // poses.csv: two bodies (a position and Euler parameters each) and one joint point
     std::string poses = "t,toes.x,toes.y,toes.z,toes.e0,toes.e1,toes.e2,toes.e3,main_foot.x,main_foot.y,main_foot.z,"
-                        "main_foot.e0,main_foot.e1,main_foot.e2,main_foot.e3,ankle.Pj.x,ankle.Pj.y,ankle.Pj.z\n";
+                        "main_foot.e0,main_foot.e1,main_foot.e2,main_foot.e3,ankle.Pj.x,ankle.Pj.y,ankle.Pj.z,ankle.si.x,ankle.si.y,"
+                        "ankle.si.z\n";
     for (int i = 0; i < kRows; ++i) {
       const double t = 0.01 * i, a = 0.2 * t + 0.1 * static_cast<double>(k);  // rotation about y
       poses += fmt(t) + "," + fmt(0.2 + t) + ",0," + fmt(0.03 - t * t) + "," + fmt(std::cos(a / 2)) + ",0," +
                fmt(std::sin(a / 2)) + ",0," + fmt(0.09 + 0.5 * t) + ",0.001," + fmt(0.05) + "," + fmt(std::cos(a)) + ",0," +
-               fmt(std::sin(a)) + ",0,0.06,0,0.09\n";
+               fmt(std::sin(a)) + ",0,0.06,0,0.09," + fmt(std::cos(a)) + ",0," + fmt(std::sin(a)) + "\n";
     }
     talus::io::write_file(cdir / "poses.csv", poses);
     // OpenSim storage and motion files
@@ -760,6 +761,16 @@ std::vector<Mutation> mutations() {
          }
          write_table(r / "free-motion/modified/poses.csv", t);
        }, c, c + "/poses.csv", "main_foot orientation"},
+      {"poses", "a joint axis turned 0.01 degree", [](const fs::path& r) {
+         talus::io::Table t = talus::io::read_csv(r / "free-motion/modified/poses.csv");
+         const double d = 0.01 * M_PI / 180;
+         for (auto& row : t.rows) {
+           const double x = row[t.column("ankle.si.x")], z = row[t.column("ankle.si.z")];
+           row[t.column("ankle.si.x")] = x * std::cos(d) - z * std::sin(d);
+           row[t.column("ankle.si.z")] = x * std::sin(d) + z * std::cos(d);
+         }
+         write_table(r / "free-motion/modified/poses.csv", t);
+       }, c, c + "/poses.csv", "ankle.si direction"},
       {"opensim", "the .sto header", [](const fs::path& r) { edit(r / "free-motion/modified/timeseries.sto", "inDegrees=yes", "inDegrees=no"); },
        c, c + "/timeseries.sto", "inDegrees"},
       {"opensim", "a .mot column", [](const fs::path& r) {
@@ -872,16 +883,16 @@ TEST_F(Kinds, PoseToleranceIsALengthAndAnAngle) {
   fs::remove_all(run);
   fs::copy(base, run, fs::copy_options::recursive);
   for (const auto& m : mutations())
-    if (m.quantity == "main_foot orientation") m.apply(run);
+    if (m.quantity == "main_foot orientation" || m.quantity == "ankle.si direction") m.apply(run);
   tc::Result r = check();
-  bool found = false;
+  int found = 0;
   for (const auto& c : r.columns)
-    if (c.case_id == "free-motion/modified" && c.column == "main_foot orientation") {
-      found = true;
-      EXPECT_NEAR(c.abs_diff, 0.01, 1e-6);
+    if (c.case_id == "free-motion/modified" && (c.column == "main_foot orientation" || c.column == "ankle.si direction")) {
+      ++found;
+      EXPECT_NEAR(c.abs_diff, 0.01, 1e-6) << c.column;
       EXPECT_EQ(c.unit, "deg");
     }
-  EXPECT_TRUE(found);
+  EXPECT_EQ(found, 2);
 }
 
 TEST_F(Kinds, UnknownFileKindIsReportedAndComparedByBytes) {
