@@ -76,7 +76,12 @@ std::string status_label(const CaseReport& c) { return c.status == "pass" && c.i
 
 // a small SVG plot of run and baseline (or the deviation alone), and the deviation below
 std::string svg_plot(const ColumnReport& c) {
-  const double W = 520, H = 110, L = 62, R = 8, T = 8, B = 18;
+  const double W = 520, H = 110, L = 66, R = 8, T = 8, B = 18;
+  auto g3 = [](double x) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.3g", x);
+    return std::string(b);
+  };
   auto panel = [&](const std::vector<std::vector<double>>& ys, const std::vector<std::string>& colors, double y0,
                    const std::string& label) {
     double lo = INFINITY, hi = -INFINITY;
@@ -95,8 +100,8 @@ std::string svg_plot(const ColumnReport& c) {
     const double t0 = c.plot_t.front(), t1 = c.plot_t.back() > t0 ? c.plot_t.back() : t0 + 1;
     std::string s = "<rect x=\"" + g(L) + "\" y=\"" + g(y0 + T) + "\" width=\"" + g(W - L - R) + "\" height=\"" +
                     g(H - T - B) + "\" fill=\"#fbfbfc\" stroke=\"#d9d9de\"/>";
-    s += "<text x=\"" + g(L - 4) + "\" y=\"" + g(y0 + T + 9) + "\" text-anchor=\"end\">" + esc(g(hi)) + "</text>";
-    s += "<text x=\"" + g(L - 4) + "\" y=\"" + g(y0 + H - B) + "\" text-anchor=\"end\">" + esc(g(lo)) + "</text>";
+    s += "<text x=\"" + g(L - 4) + "\" y=\"" + g(y0 + T + 9) + "\" text-anchor=\"end\">" + esc(g3(hi)) + "</text>";
+    s += "<text x=\"" + g(L - 4) + "\" y=\"" + g(y0 + H - B) + "\" text-anchor=\"end\">" + esc(g3(lo)) + "</text>";
     s += "<text x=\"" + g(L + 4) + "\" y=\"" + g(y0 + T + 11) + "\">" + esc(label) + "</text>";
     for (size_t k = 0; k < ys.size(); ++k) {
       std::string pts;
@@ -321,8 +326,16 @@ std::string html_report(const Result& r, const Options& o) {
   if (any_plot) {
     h += "<h2>Series that differ</h2>\n<p>Run against baseline and their difference, for every quantity outside its "
          "tolerance (vectors and rotations: the deviation).</p>\n";
-    for (const auto& c : r.columns) {
-      if (c.plot_t.empty()) continue;
+    std::vector<const ColumnReport*> failing;
+    for (const auto& c : r.columns)
+      if (!c.plot_t.empty()) failing.push_back(&c);
+    std::stable_sort(failing.begin(), failing.end(), [](const ColumnReport* a, const ColumnReport* b) { return a->ratio > b->ratio; });
+    const size_t kMaxPlots = 60;
+    if (failing.size() > kMaxPlots)
+      h += "<p>The " + std::to_string(kMaxPlots) + " worst of " + std::to_string(failing.size()) + " (all in check.json).</p>\n";
+    if (failing.size() > kMaxPlots) failing.resize(kMaxPlots);
+    for (const ColumnReport* cp : failing) {
+      const ColumnReport& c = *cp;
       h += "<h3><code>" + esc(c.case_id) + "</code> <code>" + esc(c.file) + "</code> " + esc(c.column) + ": " +
            std::to_string(c.violations) + " of " + std::to_string(c.compared) + " instants outside, worst " + g(c.abs_diff) +
            (c.unit.empty() || c.unit == "1" ? "" : " " + esc(c.unit)) + " = " + g(c.ratio) + "× tolerance</h3>\n" +
