@@ -519,10 +519,12 @@ struct Checker {
     std::string key_name;
     for (const auto& k : key) key_name += (key_name.empty() ? "" : ",") + k;
     if (key_name.empty()) key_name = "row";
+    // a row whose key is a case id belongs to that case (a sweep's row): its difference is that case's
+    auto owner = [&](const std::string& k) { return base.find(k) || run.find(k) ? k : p.case_id; };
     for (const auto& [k, i] : kb)
-      if (!ka.count(k)) add("fail", "row", p.case_id, p.rel_a, p.rel_a + " " + key_name + " " + k + ": row missing in the run").column = k;
+      if (!ka.count(k)) add("fail", "row", owner(k), p.rel_a, p.rel_a + " " + key_name + " " + k + ": row missing in the run").column = k;
     for (const auto& [k, i] : ka)
-      if (!kb.count(k)) add("fail", "row", p.case_id, p.rel_a, p.rel_a + " " + key_name + " " + k + ": row not in the baseline").column = k;
+      if (!kb.count(k)) add("fail", "row", owner(k), p.rel_a, p.rel_a + " " + key_name + " " + k + ": row not in the baseline").column = k;
     for (size_t cb = 0; cb < B.columns.size(); ++cb) {
       const std::string& name = B.columns[cb];
       const int ca = A.column(name);
@@ -530,12 +532,20 @@ struct Checker {
       const Tolerance tol = tolerance_for(settings, name, run_rtol, run_atol);
       // a one-letter column of a figure's long table (x, y) is not a coordinate: no unit
       const std::string unit = name.size() > 2 ? unit_of(name) : "";
-      double worst = -1;
-      Difference d;
-      long long bad = 0;
+      struct Worst {
+        double ratio = -1;
+        long long bad = 0, rows = 0;
+        Difference d;
+      };
+      std::map<std::string, Worst> by_owner;
+      std::vector<std::string> owners;
       for (const auto& [k, ib] : kb) {
         auto it = ka.find(k);
         if (it == ka.end()) continue;
+        const std::string who = owner(k);
+        if (!by_owner.count(who)) owners.push_back(who);
+        Worst& w = by_owner[who];
+        ++w.rows;
         const std::string& sa = A.rows[it->second][static_cast<size_t>(ca)];
         const std::string& sb = B.rows[ib][cb];
         double x = 0, y = 0;
@@ -547,13 +557,14 @@ struct Checker {
           dev = std::fabs(x - y);
           allowed = tol.atol + tol.rtol * std::fabs(y);
           ratio = std::isnan(dev) ? kInf : dev == 0 ? 0 : allowed > 0 ? dev / allowed : kInf;
-          if (!(dev <= allowed)) ++bad;
+          if (!(dev <= allowed)) ++w.bad;
         } else if (sa != sb) {
           ratio = kInf;
-          ++bad;
+          ++w.bad;
         }
-        if (ratio > worst && ratio > 1) {
-          worst = ratio;
+        if (ratio > w.ratio && ratio > 1) {
+          w.ratio = ratio;
+          Difference& d = w.d;
           d = Difference{};
           d.message = p.rel_a + " " + key_name + " " + k + " column " + name + ": run " + (sa.empty() ? "(empty)" : sa) +
                       ", baseline " + (sb.empty() ? "(empty)" : sb);
@@ -569,18 +580,20 @@ struct Checker {
           d.score = ratio;
         }
       }
-      if (bad) {
-        auto& e = add("fail", "value", p.case_id, p.rel_a, d.message + "; " + std::to_string(bad) + " of " +
-                                                              std::to_string(kb.size()) + " rows outside");
+      for (const auto& who : owners) {
+        const Worst& w = by_owner[who];
+        if (!w.bad) continue;
+        auto& e = add("fail", "value", who, p.rel_a, w.d.message + "; " + std::to_string(w.bad) + " of " +
+                                                         std::to_string(w.rows) + " rows outside");
         e.column = name;
         e.unit = unit;
-        e.a = d.a;
-        e.b = d.b;
-        e.abs_diff = d.abs_diff;
-        e.allowed = d.allowed;
-        e.old_value = d.old_value;
-        e.new_value = d.new_value;
-        e.score = d.score;
+        e.a = w.d.a;
+        e.b = w.d.b;
+        e.abs_diff = w.d.abs_diff;
+        e.allowed = w.d.allowed;
+        e.old_value = w.d.old_value;
+        e.new_value = w.d.new_value;
+        e.score = w.d.score;
       }
     }
   }

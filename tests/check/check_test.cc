@@ -708,6 +708,7 @@ void add_more_files(const fs::path& dir) {
              fmt(10.5 + static_cast<double>(k)) + "," + fmt(0.25 * static_cast<double>(k + 1)) + "\n";
   }
   talus::io::write_file(dir / "sweep.csv", sweep);
+  talus::io::write_file(dir / "figures/f1.csv", "series,x,y\nclassical,0,1\nclassical,1,2\n");  // a figure's long table
 }
 
 std::string replace_once(std::string s, const std::string& from, const std::string& to) {
@@ -803,7 +804,10 @@ std::vector<Mutation> mutations() {
          write_json(r / "findings.json", j);
        }, "", "findings.json", "F1/numbers/ratio"},
       {"table", "a sweep.csv cell", [](const fs::path& r) { edit(r / "sweep.csv", fmt(11.5), fmt(11.5001)); },
-       "", "sweep.csv", "peak_latitude_deg"},
+       c, "sweep.csv", "peak_latitude_deg"},  // the row of a case is that case's
+      {"table", "a figure's data", [](const fs::path& r) {
+         talus::io::write_file(r / "figures/f1.csv", "series,x,y\nclassical,0,1\nclassical,1,2.5\n");
+       }, "", "figures/f1.csv", "y"},
   };
 }
 

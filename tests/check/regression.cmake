@@ -52,6 +52,8 @@ foreach(f ${csvs})
 endforeach()
 file(WRITE "${OUT}/zero.json" [[{
   "timeseries": {"solver_factor": 0, "rtol_floor": 0, "atol_floor": 0, "diagnostics_atol": 0, "time_match": 0},
+  "poses": {"length_atol_m": 0, "length_rtol": 0, "angle_atol_deg": 0},
+  "claims": {"rtol": 0, "atol": 0},
   "counters": {"warn": 0, "fail": 0},
   "images": {"channel_tolerance": 0, "max_bad_fraction": 0, "video_frames": 1000}
 }]])
@@ -60,4 +62,4 @@ execute_process(COMMAND "${TALUS}" check "${OUT}/b" --baseline "${OUT}/a" --chec
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "the two runs differ with zero tolerances (exit ${rc}): see ${OUT}/b/.check/check.html")
 endif()
-message(STATUS "${n} CSV files byte-identical, every image and video frame pixel-identical")
+message(STATUS "${n} CSV files byte-identical; every compared file (poses, .sto, claims, tables, images, video frames) identical")
