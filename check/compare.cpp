@@ -13,6 +13,7 @@
 
 #include "check/checker.h"
 #include "check/files.h"
+#include "check/glb.h"
 #include "check/image.h"
 #include "check/report.h"
 #include "check/run_folder.h"
@@ -409,6 +410,179 @@ struct Checker {
     if (tb < 0) throw ConfigError((base.root / p.rel_b).string() + ": no \"time\" column after endheader");
     columns_present(A, B, p.case_id, p.rel_a);
     compare_scalar_columns(A, ta, B, tb, match_instants(A, ta, B, tb, p.case_id, p.rel_a), p, {});
+  }
+
+  // --- motion.glb: node transforms and animation channels, decoded ------------------------------
+  // values are float32 in a GLB: each tolerance also allows one float rounding (FLT_EPSILON relative)
+  void compare_motion(const Pair& p) {
+    const Glb A = read_glb(run.root / p.rel_a), B = read_glb(base.root / p.rel_b);
+    constexpr double kFloatEps = 1.1920929e-7;
+    const Tolerance pos = tolerance_for(settings, "x", p.cb->solver_rtol, p.cb->solver_atol);
+    const double len_atol = settings.pose_length_atol.value_or(pos.atol);
+    const double len_rtol = settings.pose_length_rtol.value_or(pos.rtol) + kFloatEps;
+    const double ang_atol_deg =
+        settings.pose_angle_atol_deg.value_or(std::max(settings.solver_factor * p.cb->solver_atol, settings.atol_floor) * 180.0 / kPi) +
+        2 * kFloatEps * 180.0 / kPi;
+    auto list = [](const Glb& g, const char* key) {
+      std::vector<std::string> names;
+      if (g.doc.contains(key) && g.doc[key].is_array())
+        for (size_t i = 0; i < g.doc[key].size(); ++i) {
+          const json& e = g.doc[key][i];
+          names.push_back(e.is_object() && e.contains("name") && e["name"].is_string() ? e["name"].get<std::string>()
+                                                                                     : "#" + std::to_string(i));
+        }
+      return names;
+    };
+    auto index = [](const std::vector<std::string>& v, const std::string& n) {
+      return static_cast<int>(std::find(v.begin(), v.end(), n) - v.begin());
+    };
+    const auto na = list(A, "nodes"), nb = list(B, "nodes");
+    for (const auto& n : nb)
+      if (index(na, n) == static_cast<int>(na.size())) add("fail", "node", p.case_id, p.rel_a, p.rel_a + " node " + n + ": missing in the run").column = n;
+    for (const auto& n : na)
+      if (index(nb, n) == static_cast<int>(nb.size())) add("fail", "node", p.case_id, p.rel_a, p.rel_a + " node " + n + ": not in the baseline").column = n;
+    // a (translation | rotation | other) series: deviation per element
+    auto deviations = [&](const std::vector<double>& a, const std::vector<double>& b, int comps, const std::string& path,
+                          std::vector<double>& dev, std::vector<double>& allowed) {
+      const size_t n = std::min(a.size(), b.size()) / static_cast<size_t>(std::max(comps, 1));
+      for (size_t i = 0; i < n; ++i) {
+        const double* x = &a[i * static_cast<size_t>(comps)];
+        const double* y = &b[i * static_cast<size_t>(comps)];
+        if (path == "translation" && comps == 3) {
+          const double d = std::sqrt((x[0] - y[0]) * (x[0] - y[0]) + (x[1] - y[1]) * (x[1] - y[1]) + (x[2] - y[2]) * (x[2] - y[2]));
+          dev.push_back(d);
+          allowed.push_back(len_atol + len_rtol * std::sqrt(y[0] * y[0] + y[1] * y[1] + y[2] * y[2]));
+        } else if (path == "rotation" && comps == 4) {  // glTF quaternions are (x, y, z, w)
+          const double w = x[3] * y[3] + x[0] * y[0] + x[1] * y[1] + x[2] * y[2];
+          const double v[3] = {y[3] * x[0] - x[3] * y[0] - (y[1] * x[2] - y[2] * x[1]),
+                               y[3] * x[1] - x[3] * y[1] - (y[2] * x[0] - y[0] * x[2]),
+                               y[3] * x[2] - x[3] * y[2] - (y[0] * x[1] - y[1] * x[0])};
+          dev.push_back(2.0 * std::atan2(std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]), std::fabs(w)) * 180.0 / kPi);
+          allowed.push_back(ang_atol_deg);
+        } else {
+          double d = 0, m = 0;
+          for (int k = 0; k < comps; ++k) {
+            d = std::max(d, std::fabs(x[k] - y[k]));
+            m = std::max(m, std::fabs(y[k]));
+          }
+          dev.push_back(d);
+          allowed.push_back(len_atol + len_rtol * m);
+        }
+      }
+    };
+    auto unit_of_path = [](const std::string& path) { return path == "translation" ? "m" : path == "rotation" ? "deg" : ""; };
+    auto cls_of_path = [](const std::string& path) {
+      return path == "translation" ? "positions" : path == "rotation" ? "orientations" : "motion";
+    };
+    // the static transform of every node both have
+    for (size_t ib = 0; ib < nb.size(); ++ib) {
+      const int ia = index(na, nb[ib]);
+      if (ia == static_cast<int>(na.size())) continue;
+      const json& ja = A.doc["nodes"][static_cast<size_t>(ia)];
+      const json& jb = B.doc["nodes"][ib];
+      for (const char* path : {"translation", "rotation", "scale", "matrix"}) {
+        auto get = [&](const json& n) {
+          std::vector<double> v;
+          if (n.contains(path) && n[path].is_array())
+            for (const auto& x : n[path]) v.push_back(x.is_number() ? x.get<double>() : NAN);
+          else if (std::string(path) == "translation") v = {0, 0, 0};
+          else if (std::string(path) == "rotation") v = {0, 0, 0, 1};
+          else if (std::string(path) == "scale") v = {1, 1, 1};
+          return v;
+        };
+        const std::vector<double> a = get(ja), b = get(jb);
+        if (a.size() != b.size()) {
+          add("fail", "node", p.case_id, p.rel_a, p.rel_a + " node " + nb[ib] + " " + path + ": present on one side only").column =
+              nb[ib] + " " + path;
+          continue;
+        }
+        if (a.empty()) continue;
+        std::vector<double> dev, allowed;
+        deviations(a, b, static_cast<int>(a.size()), path, dev, allowed);
+        quantity(p.case_id, p.rel_a, nb[ib] + " " + path + " (node)", unit_of_path(path), cls_of_path(path), len_rtol, len_atol,
+                 {0.0}, {}, {}, dev, allowed);
+      }
+      const json ca = ja.value("children", json::array()), cb2 = jb.value("children", json::array());
+      std::vector<std::string> kids_a, kids_b;
+      for (const auto& c : ca) kids_a.push_back(c.is_number_integer() && c.get<size_t>() < na.size() ? na[c.get<size_t>()] : "?");
+      for (const auto& c : cb2) kids_b.push_back(c.is_number_integer() && c.get<size_t>() < nb.size() ? nb[c.get<size_t>()] : "?");
+      if (kids_a != kids_b) add("fail", "node", p.case_id, p.rel_a, p.rel_a + " node " + nb[ib] + ": children differ").column = nb[ib] + " children";
+    }
+    // animation channels, keyed by animation, node and path
+    struct Channel {
+      std::vector<double> t, v;
+      int comps = 0;
+    };
+    auto channels = [&](const Glb& g, const std::vector<std::string>& nodes) {
+      std::map<std::string, Channel> out;
+      if (!g.doc.contains("animations") || !g.doc["animations"].is_array()) return out;
+      const auto anims = list(g, "animations");
+      for (size_t a = 0; a < g.doc["animations"].size(); ++a) {
+        const json& an = g.doc["animations"][a];
+        for (const auto& ch : an.value("channels", json::array())) {
+          const json tgt = ch.value("target", json::object());
+          const size_t node = tgt.value("node", size_t{0});
+          const std::string key = (g.doc["animations"].size() > 1 ? anims[a] + ": " : std::string()) +
+                                  (node < nodes.size() ? nodes[node] : "?") + " " + tgt.value("path", std::string("?"));
+          const json& sm = an["samplers"].at(ch.value("sampler", size_t{0}));
+          Channel c;
+          int one = 0;
+          c.t = g.floats(sm.value("input", 0), one);
+          c.v = g.floats(sm.value("output", 0), c.comps);
+          out[key] = std::move(c);
+        }
+      }
+      return out;
+    };
+    const auto ma = channels(A, na), mb = channels(B, nb);
+    for (const auto& [k, c] : mb)
+      if (!ma.count(k)) add("fail", "channel", p.case_id, p.rel_a, p.rel_a + " animation channel " + k + ": missing in the run").column = k;
+    for (const auto& [k, c] : ma)
+      if (!mb.count(k)) add("fail", "channel", p.case_id, p.rel_a, p.rel_a + " animation channel " + k + ": not in the baseline").column = k;
+    for (const auto& [k, cb] : mb) {
+      auto it = ma.find(k);
+      if (it == ma.end()) continue;
+      const Channel& ca = it->second;
+      bool same_times = ca.t.size() == cb.t.size() && ca.comps == cb.comps;
+      for (size_t i = 0; same_times && i < cb.t.size(); ++i) same_times = std::fabs(ca.t[i] - cb.t[i]) <= settings.time_match;
+      if (!same_times) {
+        auto& d = add("fail", "instants", p.case_id, p.rel_a,
+                      p.rel_a + " animation channel " + k + ": keyframe times differ (" + std::to_string(ca.t.size()) +
+                          " keys, baseline " + std::to_string(cb.t.size()) + ")");
+        d.column = k;
+        continue;
+      }
+      std::vector<double> dev, allowed;
+      const std::string path = k.substr(k.rfind(' ') + 1);
+      deviations(ca.v, cb.v, cb.comps, path, dev, allowed);
+      std::vector<double> t(cb.t.begin(), cb.t.begin() + static_cast<long>(dev.size()));
+      quantity(p.case_id, p.rel_a, k, unit_of_path(path), cls_of_path(path), len_rtol, len_atol, t, {}, {}, dev, allowed);
+    }
+    // meshes: the bytes of every accessor of their primitives, and the materials as JSON
+    const auto ma_mesh = list(A, "meshes"), mb_mesh = list(B, "meshes");
+    auto mesh_bytes = [](const Glb& g, size_t m) {
+      std::string out;
+      for (const auto& prim : g.doc["meshes"][m].value("primitives", json::array())) {
+        const json attributes = prim.value("attributes", json::object());
+        for (auto it = attributes.begin(); it != attributes.end(); ++it) out += it.key() + ":" + g.bytes(it.value().get<int>());
+        if (prim.contains("indices")) out += "indices:" + g.bytes(prim["indices"].get<int>());
+      }
+      return out;
+    };
+    for (size_t ib = 0; ib < mb_mesh.size(); ++ib) {
+      const int ia = index(ma_mesh, mb_mesh[ib]);
+      if (ia == static_cast<int>(ma_mesh.size())) {
+        add("fail", "mesh", p.case_id, p.rel_a, p.rel_a + " mesh " + mb_mesh[ib] + ": missing in the run").column = mb_mesh[ib];
+        continue;
+      }
+      if (mesh_bytes(A, static_cast<size_t>(ia)) != mesh_bytes(B, ib))
+        add("fail", "mesh", p.case_id, p.rel_a, p.rel_a + " mesh " + mb_mesh[ib] + ": geometry differs").column = mb_mesh[ib];
+    }
+    for (const auto& m : ma_mesh)
+      if (index(mb_mesh, m) == static_cast<int>(mb_mesh.size()))
+        add("fail", "mesh", p.case_id, p.rel_a, p.rel_a + " mesh " + m + ": not in the baseline").column = m;
+    if (A.doc.value("materials", json()) != B.doc.value("materials", json()))
+      add("fail", "mesh", p.case_id, p.rel_a, p.rel_a + " materials differ").column = "materials";
   }
 
   // --- claims / findings: lists of objects with an "id"; verdicts exactly, numbers with tolerance ----
@@ -1104,6 +1278,10 @@ const std::vector<Kind>& registry() {
       {{"video", {"video.webm", "video.mp4", "*.webm", "*.mp4"}, true, true,
         "frame count and evenly spaced decoded frames, as images"},
        &Checker::compare_video},
+      {{"motion", {"*.glb"}, true, true,
+        "binary glTF: every node's translation (distance), rotation (angle) and scale, every animation channel "
+        "per keyframe, node hierarchy, mesh geometry bytes and materials"},
+       &Checker::compare_motion},
       // the run's own files
       {{"manifest", {"manifest.json"}, false, true,
         "status and solver counters of every case (compared with its case), cost entries, versions (notes); "

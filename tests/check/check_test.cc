@@ -18,6 +18,7 @@
 #include <nlohmann/json.hpp>
 
 #include "check/checker.h"
+#include "check/glb.h"
 #include "check/image.h"
 #include "io/io.h"
 #include "video_writer.h"
@@ -669,6 +670,40 @@ TEST_F(Check, TalusBinaryExitCodes) {
 
 
 // --- every file kind: one small change of that kind fails, naming file, case and quantity ---------
+// a glTF animation: node "toes" (a mesh) translated and rotated over 4 keys, node "leg" static
+json motion_doc() {
+  auto view = [](size_t offset, size_t length) { return json{{"buffer", 0}, {"byteOffset", offset}, {"byteLength", length}}; };
+  return {{"asset", {{"version", "2.0"}}},
+          {"nodes", {{{"name", "toes"}, {"mesh", 0}}, {{"name", "leg"}, {"translation", {0.0, 0.0, 0.4}}, {"children", {0}}}}},
+          {"meshes", {{{"name", "toes"}, {"primitives", {{{"attributes", {{"POSITION", 3}}}}}}}}},
+          {"accessors", {{{"bufferView", 0}, {"componentType", 5126}, {"count", 4}, {"type", "SCALAR"}},
+                         {{"bufferView", 1}, {"componentType", 5126}, {"count", 4}, {"type", "VEC3"}},
+                         {{"bufferView", 2}, {"componentType", 5126}, {"count", 4}, {"type", "VEC4"}},
+                         {{"bufferView", 3}, {"componentType", 5126}, {"count", 3}, {"type", "VEC3"}}}},
+          {"bufferViews", {view(0, 16), view(16, 48), view(64, 64), view(128, 36)}},
+          {"buffers", {{{"byteLength", 164}}}},
+          {"animations", {{{"name", "motion"},
+                           {"samplers", {{{"input", 0}, {"output", 1}}, {{"input", 0}, {"output", 2}}}},
+                           {"channels", {{{"sampler", 0}, {"target", {{"node", 0}, {"path", "translation"}}}},
+                                         {{"sampler", 1}, {"target", {{"node", 0}, {"path", "rotation"}}}}}}}}}};
+}
+// its binary chunk; `dx` moves the toes' last two keys along x (m), `dangle` turns them about y (rad)
+std::string motion_bin(double dx, double dangle) {
+  std::vector<float> f;
+  for (int i = 0; i < 4; ++i) f.push_back(0.1f * static_cast<float>(i));                     // times
+  for (int i = 0; i < 4; ++i) {                                                              // translations
+    f.push_back(static_cast<float>(0.2 + 0.01 * i + (i >= 2 ? dx : 0.0)));
+    f.push_back(0.0f);
+    f.push_back(0.03f);
+  }
+  for (int i = 0; i < 4; ++i) {                                                              // rotations (x,y,z,w)
+    const double a = 0.1 * i + (i >= 2 ? dangle : 0.0);
+    f.insert(f.end(), {0.0f, static_cast<float>(std::sin(a / 2)), 0.0f, static_cast<float>(std::cos(a / 2))});
+  }
+  f.insert(f.end(), {0.0f, 0.0f, 0.0f, 0.05f, 0.0f, 0.0f, 0.0f, 0.0f, 0.02f});               // mesh positions
+  return std::string(reinterpret_cast<const char*>(f.data()), f.size() * sizeof(float));
+}
+
 // the files a real run holds besides the time series (docs/LAYOUT.md), added to both synthetic runs
 void add_more_files(const fs::path& dir) {
   for (size_t k = 0; k < kCases.size(); ++k) {
@@ -693,6 +728,7 @@ void add_more_files(const fs::path& dir) {
       talus::io::write_file(cdir / f, sto);
     }
     tc::testing::write_mp4(cdir / "video.mp4", moving_frames(8, false));
+    talus::io::write_file(cdir / "motion.glb", tc::make_glb(motion_doc(), motion_bin(0.0, 0.0)));
   }
   // claims (findings.json), with a verdict and numbers per claim
   json claims = {{"findings", json::array()}};
@@ -791,6 +827,17 @@ std::vector<Mutation> mutations() {
       {"video", "the last frames", [](const fs::path& r) {
          tc::testing::write_mp4(r / "free-motion/modified/video.mp4", moving_frames(8, true));
        }, c, c + "/video.mp4", "frame 7"},
+      {"motion", "an animated node moved 1 mm", [](const fs::path& r) {
+         talus::io::write_file(r / "free-motion/modified/motion.glb", tc::make_glb(motion_doc(), motion_bin(1e-3, 0.0)));
+       }, c, c + "/motion.glb", "toes translation"},
+      {"motion", "an animated node turned 0.05 degree", [](const fs::path& r) {
+         talus::io::write_file(r / "free-motion/modified/motion.glb", tc::make_glb(motion_doc(), motion_bin(0.0, 0.05 * M_PI / 180)));
+       }, c, c + "/motion.glb", "toes rotation"},
+      {"motion", "a static node moved", [](const fs::path& r) {
+         json d = motion_doc();
+         d["nodes"][1]["translation"][2] = 0.401;
+         talus::io::write_file(r / "free-motion/modified/motion.glb", tc::make_glb(d, motion_bin(0.0, 0.0)));
+       }, c, c + "/motion.glb", "leg translation"},
       {"manifest", "a counter +30%", [](const fs::path& r) {
          json m = read_json(r / "manifest.json");
          m["cases"][1]["counters"]["nsteps"] = m["cases"][1]["counters"]["nsteps"].get<int>() * 13 / 10;
@@ -825,7 +872,7 @@ TEST_F(Kinds, UnchangedRunPassesAndEveryFileHasAKind) {
   tc::Result r = check();
   EXPECT_EQ(r.exit_code, 0) << out.str();
   EXPECT_EQ(r.warnings(), 0) << out.str();
-  for (const auto& f : {"poses.csv", "timeseries.sto", "kinematics.mot", "video.mp4", "model.json"})
+  for (const auto& f : {"poses.csv", "timeseries.sto", "kinematics.mot", "video.mp4", "model.json", "motion.glb"})
     EXPECT_NE(tc::kind_of(f, true), nullptr) << f;
   for (const auto& f : {"findings.json", "sweep.csv", "manifest.json", "run.log"}) EXPECT_NE(tc::kind_of(f, false), nullptr) << f;
   // run.log is not compared by design, and says so
@@ -1125,6 +1172,33 @@ TEST_F(Check, UpdatePrintsCountsByKindAndListsFilesOnlyWhenVerbose) {
   ASSERT_EQ(u.exit_code, 0);
   EXPECT_EQ(u.by_kind.at("timeseries"), 2);
   EXPECT_NE(v.str().find("changed  free-motion/classical/timeseries.csv"), std::string::npos) << v.str();
+}
+
+
+TEST_F(Kinds, MotionGlbIsDecodedNotComparedByBytes) {
+  // a turn of 0.05 degree is measured as such (float storage: to 1e-4 degree)
+  talus::io::write_file(run / "free-motion/modified/motion.glb", tc::make_glb(motion_doc(), motion_bin(0.0, 0.05 * M_PI / 180)));
+  tc::Result r = check();
+  EXPECT_EQ(r.exit_code, 1);
+  bool found = false;
+  for (const auto& c : r.columns)
+    if (c.case_id == "free-motion/modified" && c.column == "toes rotation") {
+      found = true;
+      EXPECT_NEAR(c.abs_diff, 0.05, 1e-4);
+      EXPECT_EQ(c.unit, "deg");
+      EXPECT_EQ(c.violations, 2);  // the last two keys
+    }
+  EXPECT_TRUE(found);
+  // another JSON layout of the same scene (key order, whitespace): same transforms, passes
+  json d = motion_doc();
+  d["asset"]["generator"] = "another writer";
+  talus::io::write_file(run / "free-motion/modified/motion.glb", tc::make_glb(d, motion_bin(0.0, 0.0)));
+  EXPECT_EQ(check().exit_code, 0) << out.str();
+  // not a GLB
+  talus::io::write_file(run / "free-motion/modified/motion.glb", "glTF but not really");
+  r = check();
+  EXPECT_EQ(r.exit_code, 65);
+  EXPECT_NE(r.error.find("motion.glb: not a readable binary glTF"), std::string::npos) << r.error;
 }
 
 }  // namespace
