@@ -1043,6 +1043,14 @@ struct Checker {
       const Kind* k = find_kind(f, in_case);
       if (inputs != (k && k->input)) continue;
       const std::string ra = rel(dir_a, f), rb = rel(dir_b, f);
+      std::error_code ec;
+      const bool link_a = sa.count(f) && fs::is_symlink(fs::symlink_status(run.root / ra, ec));
+      const bool link_b = sb.count(f) && fs::is_symlink(fs::symlink_status(base.root / rb, ec));
+      if (link_a || link_b) {  // never followed: it could point anywhere
+        add("fail", "symlink", id, ra, ra + ": a symbolic link in the " + (link_a ? "run" : "baseline") + "; not followed, not compared")
+            .column = f;
+        continue;
+      }
       if (k && !k->info.compared) {
         if (sa.count(f)) result.not_compared.push_back({ra, k->info.name, k->info.what});
         continue;

@@ -78,7 +78,8 @@ std::vector<std::string> files_below(const fs::path& dir) {
       if (it->is_directory(ec)) it.disable_recursion_pending();
       continue;  // RUN/.check/, staging folders of an unfinished run
     }
-    if (it->symlink_status(ec).type() == fs::file_type::regular) out.push_back(rel.generic_string());
+    const fs::file_type type = it->symlink_status(ec).type();
+    if (type == fs::file_type::regular || type == fs::file_type::symlink) out.push_back(rel.generic_string());
   }
   if (ec) throw MissingInputError("cannot list " + dir.string() + ": " + ec.message());
   std::sort(out.begin(), out.end());

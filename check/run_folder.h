@@ -29,7 +29,7 @@ struct RunFolder {
 // reads RUN/manifest.json and checks the shape the checker needs; MissingInputError / ConfigError
 RunFolder read_run_folder(const std::filesystem::path& root);
 
-// every regular file below `dir` (symbolic links not followed), relative to it, sorted; leaves out
+// every regular file and symbolic link below `dir` (links not followed), relative to it, sorted; leaves out
 // RUN/.check/ (the checker's own reports) and hidden top-level entries (staging folders)
 std::vector<std::string> files_below(const std::filesystem::path& dir);
 

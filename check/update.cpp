@@ -75,6 +75,9 @@ void do_update(const Options& o, UpdateResult& r, std::ostream& out) {
     }
   std::sort(files.begin(), files.end());
   files.erase(std::unique(files.begin(), files.end()), files.end());
+  for (const auto& [f, kind] : files)  // a link could point anywhere: a baseline holds files only
+    if (fs::is_symlink(fs::symlink_status(run.root / f, ec)))
+      throw ConfigError((run.root / f).string() + ": a symbolic link; a baseline is made of the run's own files");
 
   // hashes of the old baseline, to list what changes
   std::map<std::string, std::string> old_hash;

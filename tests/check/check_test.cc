@@ -1201,4 +1201,21 @@ TEST_F(Kinds, MotionGlbIsDecodedNotComparedByBytes) {
   EXPECT_NE(r.error.find("motion.glb: not a readable binary glTF"), std::string::npos) << r.error;
 }
 
+
+TEST_F(Check, SymbolicLinksAreReportedNeverFollowed) {
+  talus::io::write_file(root / "outside.csv", "t,x\n0,1\n");
+  fs::create_symlink(root / "outside.csv", run / "free-motion/modified/extra.csv");
+  tc::Result r = check();
+  EXPECT_EQ(r.exit_code, 1);
+  ASSERT_EQ(of(r, "symlink").size(), 1u);
+  EXPECT_EQ(of(r, "symlink")[0].file, "free-motion/modified/extra.csv");
+  tc::Options o;
+  o.run_dir = run;
+  o.baseline_dir = root / "nb";
+  o.out = &out;
+  o.err = &err;
+  EXPECT_EQ(tc::update_baseline(o).exit_code, 65);
+  EXPECT_FALSE(fs::exists(root / "nb"));
+}
+
 }  // namespace
