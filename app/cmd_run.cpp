@@ -15,6 +15,7 @@
 #include "app/commands.h"
 #include "io/io.h"
 #include "render/render.h"
+#include "reports/figures.h"
 #include "reports/report.h"
 #include "runner/merge.h"
 #include "runner/run.h"
@@ -66,6 +67,14 @@ int do_run(const RunArgs& a) {
   // everything is validated before any work: the experiment, every case's model, render settings
   const runner::Experiment ex = runner::load_experiment(exp_path);
   render::validate_settings(ex.render, exp_path.string());
+  {  // the declared figures (reports/figures.h)
+    std::string msg;
+    for (const std::string& e : reports::validate_figures(ex.doc.root())) {
+      const auto colon = e.find(": ");
+      msg += (msg.empty() ? "" : "\n") + ex.doc.where(nlohmann::json::json_pointer(e.substr(0, colon))) + e.substr(colon);
+    }
+    if (!msg.empty()) throw ConfigError(msg);
+  }
   if (!a.no_render) render::check_meshes(ex.render, exp_path.string());
   runner::RunOptions opt;
   opt.studies = a.studies;

@@ -1,10 +1,13 @@
-// Figures of the report (see figures.h). Only reading and plotting: every plotted value is a
-// column of a saved file; axis limits come from the data's minimum and maximum.
+// Figures of the report (see figures.h and docs/report.md). Only reading and plotting: every plotted
+// value is a column of a saved file or a counter of cost.csv; axis limits come from the data.
 #include "reports/figures.h"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <set>
+
+#include "reports/quantities.h"
 
 namespace talus::reports {
 namespace {
@@ -17,22 +20,6 @@ using svg::Style;
 
 const double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-const char* kLabelX = "x, anteroposterior [m]";
-const char* kLabelY = "y, mediolateral [m]";
-const char* kLabelZ = "z, superoinferior [m]";
-const char* kLabelT = "time [s]";
-
-struct Plane {
-  const char* title;
-  const char* a;
-  const char* b;
-  const char* la;
-  const char* lb;
-};
-const Plane kSagittal{"sagittal plane", "x", "z", kLabelX, kLabelZ};
-const Plane kTransverse{"transverse plane", "x", "y", kLabelX, kLabelY};
-const Plane kFrontal{"frontal plane", "y", "z", kLabelY, kLabelZ};
-
 std::string letter(std::size_t k) { return std::string("(") + static_cast<char>('a' + k) + ") "; }
 
 Style style_of(const std::string& color, double width = 1.4, const std::string& dash = "") {
@@ -43,39 +30,95 @@ Style style_of(const std::string& color, double width = 1.4, const std::string& 
   return s;
 }
 
-// the ramp of the link-length study: classical red through purple to the modified blue and navy
-std::string ramp(std::size_t i, std::size_t n) {
-  static const int stops[4][3] = {{0xc8, 0x20, 0x1e}, {0x8e, 0x3c, 0xa8}, {0x1f, 0x5f, 0xbf}, {0x0b, 0x2a, 0x66}};
-  double f = n <= 1 ? 0.0 : static_cast<double>(i) / static_cast<double>(n - 1) * 3.0;
-  int k = std::min(static_cast<int>(f), 2);
-  double u = f - k;
-  char buf[8];
-  int rgb[3];
-  for (int c = 0; c < 3; ++c) rgb[c] = static_cast<int>(std::lround(stops[k][c] + u * (stops[k + 1][c] - stops[k][c])));
-  std::snprintf(buf, sizeof buf, "#%02x%02x%02x", rgb[0], rgb[1], rgb[2]);
-  return buf;
+const json& get(const json& j, const char* key) {
+  static const json null;
+  return j.is_object() && j.contains(key) ? j[key] : null;
+}
+std::string str(const json& j, const char* key, const std::string& def = "") {
+  const json& v = get(j, key);
+  return v.is_string() ? v.get<std::string>() : def;
+}
+double num(const json& j, const char* key, double def) {
+  const json& v = get(j, key);
+  return v.is_number() ? v.get<double>() : def;
+}
+bool flag(const json& j, const char* key, bool def) {
+  const json& v = get(j, key);
+  return v.is_boolean() ? v.get<bool>() : def;
 }
 
-// a plotted line of two columns of a case, decimated
-struct Builder {
+// distinct colours for cases overlaid in a default figure (colour-blind safe order)
+const char* kPalette[] = {"#c8201e", "#1f5fbf", "#1a9a2e", "#e08a00", "#6a3d9a", "#00a5b5", "#a0522d", "#d6337f", "#555555", "#8c9a00"};
+std::string palette(std::size_t i) { return kPalette[i % (sizeof kPalette / sizeof *kPalette)]; }
+
+struct Context {
+  const RunData& run;
+  std::string study;  // the study whose figures these are ("" at the experiment's level)
   bool decimated = false;
-  Series line(const CaseData& c, const std::string& xc, const std::string& yc, const std::string& label, Style st) {
-    Series s;
-    s.label = label;
-    s.style = std::move(st);
-    const auto& x = c.ts->at(xc);
-    const auto& y = c.ts->at(yc);
-    auto idx = svg::decimate(x, y, kMaxPlotPoints);
-    if (idx.size() < x.size()) decimated = true;
-    s.x.reserve(idx.size());
-    s.y.reserve(idx.size());
-    for (std::size_t i : idx) {
-      s.x.push_back(x[i]);
-      s.y.push_back(y[i]);
-    }
-    return s;
-  }
+  std::vector<std::string> notes;
 };
+
+// "study/case", "study/*", "case" (inside a study's figures) or a list of these -> cases in run order
+std::vector<std::string> selectors(const json& sel) {
+  std::vector<std::string> out;
+  if (sel.is_string()) out.push_back(sel.get<std::string>());
+  else if (sel.is_array())
+    for (const json& s : sel)
+      if (s.is_string()) out.push_back(s.get<std::string>());
+  return out;
+}
+
+std::vector<const CaseData*> resolve(Context& cx, const json& sel) {
+  std::vector<const CaseData*> out;
+  for (std::string s : selectors(sel)) {
+    if (s.find('/') == std::string::npos && !cx.study.empty()) s = cx.study + "/" + s;
+    const auto slash = s.find('/');
+    const std::string study = s.substr(0, slash), name = slash == std::string::npos ? "*" : s.substr(slash + 1);
+    if (name == "*") {
+      bool any = false;
+      for (const CaseData& c : cx.run.cases)
+        if (c.study == study) out.push_back(&c), any = true;
+      if (!any) cx.notes.push_back(s + ": no case of this study in this run");
+      continue;
+    }
+    const CaseData* c = cx.run.find(study, name);
+    if (!c) cx.notes.push_back(s + ": not in this run");
+    else out.push_back(c);
+  }
+  return out;
+}
+
+// a case that can be plotted with these columns, else a note saying why not
+bool usable(Context& cx, const CaseData* c, const std::vector<std::string>& cols) {
+  if (!c->ok()) {
+    cx.notes.push_back(c->id() + ": " + (c->status != "ok" ? "failed" + (c->error.empty() ? "" : " (" + c->error + ")") : c->ts_error) +
+                       ", not shown");
+    return false;
+  }
+  for (const std::string& col : cols)
+    if (!c->ts->has(col)) {
+      cx.notes.push_back(c->id() + ": timeseries.csv has no column " + col + ", not shown");
+      return false;
+    }
+  return true;
+}
+
+Series line(Context& cx, const CaseData& c, const std::string& xc, const std::string& yc, const std::string& label, Style st) {
+  Series s;
+  s.label = label;
+  s.style = std::move(st);
+  const auto& x = c.ts->at(xc);
+  const auto& y = c.ts->at(yc);
+  auto idx = svg::decimate(x, y, kMaxPlotPoints);
+  if (idx.size() < x.size()) cx.decimated = true;
+  s.x.reserve(idx.size());
+  s.y.reserve(idx.size());
+  for (std::size_t i : idx) {
+    s.x.push_back(x[i]);
+    s.y.push_back(y[i]);
+  }
+  return s;
+}
 
 Series initial_marker(const CaseData& c, const std::string& a, const std::string& b) {
   Series s;
@@ -90,608 +133,588 @@ Series initial_marker(const CaseData& c, const std::string& a, const std::string
   return s;
 }
 
-struct Pair {
-  const CaseData* classical;
-  const CaseData* modified;
-};
-
-std::string model_label(bool modified) { return modified ? "modified universal joint" : "classical universal joint"; }
-
-// a case that can be plotted, else a note saying why not
-const CaseData* usable(const RunData& run, const std::string& study, const std::string& name,
-                       std::vector<std::string>& notes) {
-  const CaseData* c = run.find(study, name);
-  if (!c) {
-    notes.push_back(study + "/" + name + ": not in this run");
-    return nullptr;
-  }
-  if (!c->ok()) {
-    notes.push_back(c->id() + ": " + (c->status != "ok" ? "failed" + (c->error.empty() ? "" : " (" + c->error + ")") : c->ts_error) +
-                    ", not shown");
-    return nullptr;
-  }
-  for (const char* col : {"t", "x", "y", "z"})
-    if (!c->ts->has(col)) {
-      notes.push_back(c->id() + ": timeseries.csv has no column " + std::string(col) + ", not shown");
-      return nullptr;
-    }
-  return c;
+std::string case_label(const CaseData& c) {
+  const std::string l = str(c.entry, "label");
+  return l.empty() ? c.name : l;
 }
 
-bool has_cols(const CaseData* c, std::initializer_list<const char*> cols) {
-  if (!c) return false;
-  for (const char* col : cols)
-    if (!c->ts->has(col)) return false;
-  return true;
+// "{label}", "{case}", "{study}", "{id}" in a series label
+std::string fill(std::string tmpl, const CaseData& c) {
+  const std::pair<const char*, std::string> keys[] = {{"{label}", case_label(c)}, {"{case}", c.name}, {"{study}", c.study}, {"{id}", c.id()}};
+  for (const auto& [k, v] : keys)
+    for (std::size_t p; (p = tmpl.find(k)) != std::string::npos;) tmpl.replace(p, std::string(k).size(), v);
+  return tmpl;
 }
 
-Panel plane_panel(const std::string& title, const Plane& pl) {
-  Panel p;
-  p.title = title;
-  p.xlabel = pl.la;
-  p.ylabel = pl.lb;
-  p.xname = std::string(pl.a) + " [m]";
-  p.yname = std::string(pl.b) + " [m]";
-  return p;
+template <class T>
+T pick(const json& list, std::size_t i, T def) {
+  if (!list.is_array() || list.empty()) return def;
+  const json& v = list[i % list.size()];
+  if constexpr (std::is_same_v<T, double>) return v.is_number() ? v.get<double>() : def;
+  else return v.is_string() ? v.get<std::string>() : def;
 }
 
-void add_pair(Builder& b, Panel& p, const Pair& pr, const std::string& xc, const std::string& yc) {
-  if (pr.classical) p.series.push_back(b.line(*pr.classical, xc, yc, model_label(false), style_of(svg::kClassical)));
-  if (pr.modified) p.series.push_back(b.line(*pr.modified, xc, yc, model_label(true), style_of(svg::kModified)));
-}
-
-const CaseData* first_of(const Pair& p) { return p.classical ? p.classical : p.modified; }
-
-std::string decimation_note() {
-  return " Series longer than " + std::to_string(kMaxPlotPoints) +
-         " points are decimated for plotting (each of " + std::to_string(kMaxPlotPoints / 4) +
-         " buckets keeps its first point and its extremes in both coordinates); the CSV beside the figure "
-         "holds the plotted points, timeseries.csv every reporting instant.";
-}
-
-FigureSpec finish(FigureSpec f, const Builder& b) {
-  f.decimated = b.decimated;
-  if (f.decimated) f.caption += decimation_note();
-  return f;
+Style series_style(const json& s, std::size_t i, std::size_t k) {
+  return style_of(str(s, "color", pick<std::string>(get(s, "colors"), i, palette(k))), num(s, "width", pick<double>(get(s, "widths"), i, 1.4)),
+                  str(s, "dash", pick<std::string>(get(s, "dashes"), i, "")));
 }
 
 // ---------------------------------------------------------------------------------------------
-FigureSpec fig10(const RunData& run) {
-  FigureSpec f;
-  Builder b;
-  f.number = "10";
-  f.section = "free-motion";
-  f.heading = "Foot centre of mass, free motion";
-  Pair pr{usable(run, "free-motion", "classical", f.notes), usable(run, "free-motion", "modified", f.notes)};
-  f.fig.id = "fig10-free-motion-com";
-  f.fig.title = "Fig. 10: trajectory of the main foot's centre of mass, free motion";
-  f.fig.cols = 3;
-  f.fig.plot_w = 270;
-  f.fig.plot_h = 230;
-  const Plane* planes[3] = {&kSagittal, &kTransverse, &kFrontal};
-  for (std::size_t k = 0; k < 3; ++k) {
-    Panel p = plane_panel(letter(k) + planes[k]->title, *planes[k]);
-    add_pair(b, p, pr, planes[k]->a, planes[k]->b);
-    if (first_of(pr)) p.series.push_back(initial_marker(*first_of(pr), planes[k]->a, planes[k]->b));
-    f.fig.panels.push_back(std::move(p));
-  }
-  f.caption = "Trajectory of the centre of mass of the main foot with the classical (red) and the modified "
-              "(blue) universal joint in the (a) sagittal, (b) transverse and (c) frontal planes; gravity only, "
-              "range of motion not restricted. The green marker is the initial position.";
-  return finish(std::move(f), b);
-}
+// panel kinds
 
-FigureSpec fig12(const RunData& run) {
-  FigureSpec f;
-  Builder b;
-  f.number = "12";
-  f.section = "free-motion";
-  f.heading = "Velocity and acceleration, free motion";
-  Pair pr{usable(run, "free-motion", "classical", f.notes), usable(run, "free-motion", "modified", f.notes)};
-  f.fig.id = "fig12-free-motion-velocity-acceleration";
-  f.fig.title = "Fig. 12: velocity and acceleration of the main foot's centre of mass, free motion";
-  f.fig.cols = 2;
-  const char* axis[3] = {"x", "y", "z"};
-  const char* dir[3] = {"anteroposterior", "mediolateral", "superoinferior"};
+// line, trajectory and phase panels: one series per selected case
+Panel plot_panel(Context& cx, const json& p, const std::string& kind) {
+  Panel out;
+  out.title = str(p, "title");
+  const std::string px = str(p, "x", kind == "line" ? "t" : ""), py = str(p, "y");
+  out.log_y = flag(p, "log_y", false);
+  out.y_from_zero = flag(p, "y_from_zero", false);
+  out.equal_aspect = flag(p, "equal_aspect", false);
+  std::vector<std::string> xs, ys;
+  const CaseData* first = nullptr;
   std::size_t k = 0;
-  for (int i = 0; i < 3; ++i) {
-    for (int acc = 0; acc < 2; ++acc) {
-      std::string col = std::string(acc ? "a" : "v") + axis[i];
-      Panel p;
-      p.title = letter(k++) + (acc ? "acceleration " : "velocity ") + dir[i];
-      p.xlabel = kLabelT;
-      p.ylabel = col + (acc ? " [m/s\u00b2]" : " [m/s]");
-      p.xname = "t [s]";
-      p.yname = p.ylabel;
-      Pair q{has_cols(pr.classical, {col.c_str()}) ? pr.classical : nullptr,
-             has_cols(pr.modified, {col.c_str()}) ? pr.modified : nullptr};
-      add_pair(b, p, q, "t", col);
-      f.fig.panels.push_back(std::move(p));
+  const json series = get(p, "series").is_array() ? get(p, "series") : json::array();
+  for (const json& s : series) {
+    const std::string xc = str(s, "x", px), yc = str(s, "y", py);
+    xs.push_back(xc);
+    ys.push_back(yc);
+    const auto cases = resolve(cx, s.contains("case") ? s["case"] : get(s, "cases"));
+    for (std::size_t i = 0; i < cases.size(); ++i, ++k) {
+      if (!usable(cx, cases[i], {xc, yc})) continue;
+      if (!first) first = cases[i];
+      out.series.push_back(line(cx, *cases[i], xc, yc, fill(str(s, "label", "{label}"), *cases[i]), series_style(s, i, k)));
     }
   }
-  f.caption = "Velocity (a, c, e) and acceleration (b, d, f) of the centre of mass of the main foot in the "
-              "anteroposterior, mediolateral and superoinferior directions; classical joint red, modified blue.";
-  return finish(std::move(f), b);
+  if (xs.empty()) xs.push_back(px), ys.push_back(py);
+  const Axis ax = axis_of(xs), ay = axis_of(ys);
+  out.xlabel = ax.label;
+  out.xname = ax.name;
+  out.ylabel = ay.label;
+  out.yname = ay.name;
+  if (first && flag(p, "initial_marker", kind == "trajectory") && first->ts->has(xs[0]) && first->ts->has(ys[0]))
+    out.series.push_back(initial_marker(*first, xs[0], ys[0]));
+  return out;
 }
 
-FigureSpec fig13(const RunData& run) {
-  FigureSpec f;
-  Builder b;
-  f.number = "13";
-  f.section = "free-motion";
-  f.heading = "Phase portraits, free motion";
-  Pair pr{usable(run, "free-motion", "classical", f.notes), usable(run, "free-motion", "modified", f.notes)};
-  f.fig.id = "fig13-free-motion-phase-portraits";
-  f.fig.title = "Fig. 13: phase portraits of the main foot's centre of mass, free motion";
-  f.fig.cols = 2;
-  const char* axis[3] = {"x", "y", "z"};
-  std::size_t k = 0;
-  for (int i = 0; i < 3; ++i) {
-    std::string pos = axis[i], vel = std::string("v") + axis[i], acc = std::string("a") + axis[i];
-    for (int j = 0; j < 2; ++j) {
-      Panel p;
-      std::string xc = j ? vel : pos, yc = j ? acc : vel;
-      p.title = letter(k++) + xc + " vs " + yc;
-      p.xlabel = j ? vel + " [m/s]" : pos + " [m]";
-      p.ylabel = j ? acc + " [m/s\u00b2]" : vel + " [m/s]";
-      Pair q{has_cols(pr.classical, {xc.c_str(), yc.c_str()}) ? pr.classical : nullptr,
-             has_cols(pr.modified, {xc.c_str(), yc.c_str()}) ? pr.modified : nullptr};
-      add_pair(b, p, q, xc, yc);
-      f.fig.panels.push_back(std::move(p));
+// nfe + nfe_ls (or other counters) of the cost runs for a horizon
+double cost_of(const RunData& run, const CaseData* c, const std::vector<std::string>& counters, double horizon) {
+  for (const CostRow& r : run.cost) {
+    if (r.study != c->study || r.name != c->name || std::fabs(r.horizon_s - horizon) > 1e-9) continue;
+    if (r.status != "ok" && !r.status.empty()) return kNaN;
+    double sum = 0.0;
+    for (std::size_t i = 0; i < counters.size(); ++i) {
+      auto it = r.values.find(counters[i]);
+      if (it == r.values.end()) {
+        if (i == 0) return kNaN;
+        continue;  // a later counter missing counts as zero (older cost.csv without nfe_ls)
+      }
+      sum += it->second;
     }
-  }
-  f.caption = "Phase portraits: (a) x-position vs x-velocity, (b) x-velocity vs x-acceleration, (c, d) the same "
-              "for y, (e, f) for z; classical joint red, modified blue.";
-  return finish(std::move(f), b);
-}
-
-FigureSpec fig14(const RunData& run) {
-  FigureSpec f;
-  Builder b;
-  f.number = "14";
-  f.section = "range-of-motion";
-  f.heading = "Foot centre of mass with the range of motion restricted";
-  Pair nd{usable(run, "range-of-motion", "classical", f.notes), usable(run, "range-of-motion", "modified", f.notes)};
-  Pair wd{usable(run, "range-of-motion", "classical-damped", f.notes),
-          usable(run, "range-of-motion", "modified-damped", f.notes)};
-  f.fig.id = "fig14-range-of-motion-com";
-  f.fig.title = "Fig. 14: trajectory of the main foot's centre of mass, range of motion restricted";
-  f.fig.cols = 2;
-  const Plane* planes[3] = {&kSagittal, &kTransverse, &kFrontal};
-  std::size_t k = 0;
-  for (const Plane* pl : planes) {
-    for (int damped = 0; damped < 2; ++damped) {
-      const Pair& pr = damped ? wd : nd;
-      Panel p = plane_panel(letter(k++) + pl->title + (damped ? ", with dissipation" : ", without dissipation"), *pl);
-      add_pair(b, p, pr, pl->a, pl->b);
-      if (first_of(pr)) p.series.push_back(initial_marker(*first_of(pr), pl->a, pl->b));
-      f.fig.panels.push_back(std::move(p));
-    }
-  }
-  f.caption = "Trajectory of the centre of mass of the main foot with the range-of-motion cone in the (a, b) "
-              "sagittal, (c, d) transverse and (e, f) frontal planes; (a, c, e) without and (b, d, f) with energy "
-              "dissipation. Classical joint red, modified blue, initial position green.";
-  return finish(std::move(f), b);
-}
-
-FigureSpec fig17(const RunData& run) {
-  FigureSpec f;
-  Builder b;
-  f.number = "17";
-  f.section = "range-of-motion";
-  f.heading = "Mechanical energy with the range of motion restricted";
-  f.fig.id = "fig17-range-of-motion-energy";
-  f.fig.title = "Fig. 17: mechanical energy, range of motion restricted";
-  f.fig.cols = 2;
-  for (int m = 0; m < 2; ++m) {
-    std::string base = m ? "modified" : "classical";
-    const char* color = m ? svg::kModified : svg::kClassical;
-    Panel p;
-    p.title = letter(static_cast<std::size_t>(m)) + base + " universal joint";
-    p.xlabel = kLabelT;
-    p.ylabel = "mechanical energy [J]";
-    p.xname = "t [s]";
-    p.yname = "energy [J]";
-    const CaseData* nd = usable(run, "range-of-motion", base, f.notes);
-    const CaseData* wd = usable(run, "range-of-motion", base + "-damped", f.notes);
-    if (has_cols(nd, {"energy"}))
-      p.series.push_back(b.line(*nd, "t", "energy", base + ", without dissipation", style_of(color, 1.4, "6 4")));
-    if (has_cols(wd, {"energy"}))
-      p.series.push_back(b.line(*wd, "t", "energy", base + ", with dissipation", style_of(color, 1.8)));
-    f.fig.panels.push_back(std::move(p));
-  }
-  f.caption = "Mechanical energy (kinetic + gravitational) of the (a) classical and (b) modified joint models "
-              "with the range-of-motion cone, without (dashed) and with (solid) energy dissipation.";
-  return finish(std::move(f), b);
-}
-
-// RHS evaluations (nfe + nfe_ls) of the cost runs for a horizon
-double cost_of(const RunData& run, const std::string& study, const std::string& name, double horizon) {
-  for (const CostRow& c : run.cost) {
-    if (c.study != study || c.name != name || std::fabs(c.horizon_s - horizon) > 1e-9) continue;
-    if (c.status != "ok" && !c.status.empty()) return kNaN;
-    auto nfe = c.values.find("nfe");
-    if (nfe == c.values.end()) return kNaN;
-    auto ls = c.values.find("nfe_ls");
-    return nfe->second + (ls == c.values.end() ? 0.0 : ls->second);
+    return sum;
   }
   return kNaN;
 }
 
-Panel cost_panel(const RunData& run, double horizon, const std::string& title, std::vector<std::string>& notes) {
-  Panel p;
-  p.title = title;
-  p.categories = {"free motion", "range of motion", "ROM + dissipation"};
-  p.xlabel = "configuration";
-  p.ylabel = "RHS evaluations (nfe + nfe_ls)";
-  p.yname = "nfe + nfe_ls";
-  const char* cases[3][2] = {{"free-motion", ""}, {"range-of-motion", ""}, {"range-of-motion", "-damped"}};
-  for (int m = 0; m < 2; ++m) {
-    Series s;
-    s.kind = Kind::Bars;
-    s.label = model_label(m == 1);
-    s.style = style_of(m ? svg::kModified : svg::kClassical);
-    std::string base = m ? "modified" : "classical";
-    for (auto& c : cases) {
-      double v = cost_of(run, c[0], base + c[1], horizon);
-      if (!std::isfinite(v))
-        notes.push_back(std::string(c[0]) + "/" + base + c[1] + ": no cost row with horizon_s=" + svg::general(horizon) +
-                        " and status ok");
-      s.y.push_back(v);
+std::string joined(const std::vector<std::string>& v, const std::string& sep) {
+  std::string s;
+  for (const std::string& x : v) s += (s.empty() ? "" : sep) + x;
+  return s;
+}
+
+std::vector<std::string> strings(const json& j) {
+  std::vector<std::string> out;
+  if (j.is_array())
+    for (const json& v : j)
+      if (v.is_string()) out.push_back(v.get<std::string>());
+  return out;
+}
+
+// bars: one group per category, one bar per series; each series lists one case per category
+Panel bars_panel(Context& cx, const json& p) {
+  Panel out;
+  out.title = str(p, "title");
+  const std::vector<std::string> counters = strings(get(p, "counters")).empty() ? std::vector<std::string>{"nfe", "nfe_ls"} : strings(get(p, "counters"));
+  const double horizon = num(p, "horizon_s", 1.0);
+  out.categories = strings(get(p, "categories"));
+  const Quantity qx = quantity(str(p, "category_axis", "case"));
+  out.xlabel = qx.label;
+  const std::string counted = joined(counters, " + ");
+  const Quantity qy = quantity(counted);
+  out.ylabel = qy.label;
+  out.yname = counted;
+  std::size_t k = 0;
+  for (const json& s : get(p, "series").is_array() ? get(p, "series") : json::array()) {
+    Series b;
+    b.kind = Kind::Bars;
+    b.label = str(s, "label");
+    b.style = series_style(s, 0, k++);
+    const auto sels = selectors(get(s, "cases"));
+    for (std::size_t i = 0; i < sels.size(); ++i) {
+      const auto cs = resolve(cx, json(sels[i]));
+      double v = cs.empty() ? kNaN : cost_of(cx.run, cs[0], counters, horizon);
+      if (!cs.empty() && !std::isfinite(v))
+        cx.notes.push_back(cs[0]->id() + ": no cost row with horizon_s=" + svg::general(horizon) + " and status ok");
+      b.y.push_back(v);
     }
-    p.series.push_back(std::move(s));
+    if (out.categories.empty())
+      for (const std::string& sel : sels) out.categories.push_back(sel);
+    out.series.push_back(std::move(b));
   }
-  return p;
+  return out;
 }
 
-FigureSpec fig18(const RunData& run) {
-  FigureSpec f;
-  f.number = "18";
-  f.section = "cost";
-  f.heading = "Computational cost for 1 s";
-  f.fig.id = "fig18-cost-1s";
-  f.fig.title = "Fig. 18: right-hand-side evaluations for 1 s of simulated time";
-  f.fig.cols = 1;
-  f.fig.plot_w = 480;
-  f.fig.plot_h = 260;
-  f.fig.panels.push_back(cost_panel(run, 1.0, "", f.notes));
-  f.caption = "Computational cost for 1 s of simulated time: CVODE right-hand-side evaluations (nfe, plus nfe_ls "
-              "from the difference-quotient Jacobian) from cost.csv, classical joint red, modified blue, for free "
-              "motion, the range-of-motion cone without dissipation and with dissipation.";
-  return f;
-}
-
-FigureSpec fig_cost_5s(const RunData& run) {
-  FigureSpec f;
-  f.section = "beyond";
-  f.heading = "Cost for 1 s and for 5 s";
-  f.fig.id = "cost-1s-5s";
-  f.fig.title = "Right-hand-side evaluations for 1 s and 5 s of simulated time";
-  f.fig.cols = 2;
-  f.fig.panels.push_back(cost_panel(run, 1.0, "(a) 1 s of simulated time", f.notes));
-  f.fig.panels.push_back(cost_panel(run, 5.0, "(b) 5 s of simulated time", f.notes));
-  f.caption = "CVODE right-hand-side evaluations (nfe + nfe_ls) for (a) 1 s and (b) the full 5 s horizon. The paper "
-              "reports only 1 s because its damped runs slowed down once the foot came to rest; the 5-s bars show "
-              "whether ours do.";
-  return f;
-}
-
-// ---------------------------------------------------------------------------------------------
-// Fig. 19 from model.json: the ankle joint's points and axes at the initial configuration
+// joint geometry from model.json: a joint's points P_j, P_i and axes s_j, s_i in a plane of the
+// initial configuration, with guides towards the two bodies' centres of mass
 struct Vec3 {
-  double x = 0, y = 0, z = 0;
+  double v[3] = {0, 0, 0};
 };
-bool vec3(const json& j, const char* key, Vec3& v) {
-  if (!j.is_object() || !j.contains(key)) return false;
-  const json& a = j[key];
+bool vec3(const json& j, const char* key, Vec3& out) {
+  const json& a = get(j, key);
   if (!a.is_array() || a.size() != 3 || !a[0].is_number() || !a[1].is_number() || !a[2].is_number()) return false;
-  v = {a[0].get<double>(), a[1].get<double>(), a[2].get<double>()};
+  for (int i = 0; i < 3; ++i) out.v[i] = a[static_cast<std::size_t>(i)].get<double>();
   return true;
 }
-const json* ankle_joint(const json& model) {
-  if (!model.is_object() || !model.contains("joints") || !model["joints"].is_array()) return nullptr;
-  for (const json& j : model["joints"]) {
-    std::string type = j.value("type", "");
-    if (type == "universal" || type == "modified_universal" || type == "classical_universal") return &j;
-  }
+const json* find_named(const json& model, const char* group, const std::string& name) {
+  const json& g = get(model, group);
+  if (!g.is_array()) return nullptr;
+  for (const json& e : g)
+    if (str(e, "name") == name) return &e;
   return nullptr;
 }
-const json* body(const json& model, const std::string& name) {
-  if (!model.is_object() || !model.contains("bodies") || !model["bodies"].is_array()) return nullptr;
-  for (const json& b : model["bodies"])
-    if (b.value("name", "") == name) return &b;
+const json* geometry_joint(const json& model, const std::string& name) {
+  if (!name.empty()) return find_named(model, "joints", name);
+  const json& g = get(model, "joints");
+  if (!g.is_array()) return nullptr;
+  for (const json& j : g)
+    if (j.contains("point_i_m") && j.contains("point_j_m") && j.contains("axis_i") && j.contains("axis_j")) return &j;
   return nullptr;
 }
+int axis_index(const std::string& a) { return a == "y" ? 1 : a == "z" ? 2 : 0; }
 
-std::vector<const CaseData*> link_cases(const RunData& run) {
-  std::vector<const CaseData*> out;
-  for (const CaseData& c : run.cases)
-    if (c.study == "link-length") out.push_back(&c);
+Panel geometry_panel(Context& cx, const json& p, const CaseData& c, const std::string& title) {
+  Panel out;
+  out.title = title;
+  const std::vector<std::string> plane = strings(get(p, "plane")).size() == 2 ? strings(get(p, "plane")) : std::vector<std::string>{"x", "z"};
+  const int a = axis_index(plane[0]), b = axis_index(plane[1]);
+  const Axis ax = axis_of({plane[0]}), ay = axis_of({plane[1]});
+  out.xlabel = ax.label;
+  out.xname = ax.name;
+  out.ylabel = ay.label;
+  out.yname = ay.name;
+  out.equal_aspect = true;
+  const json& labels = get(p, "labels");
+  const std::string joint_name = str(p, "joint");
+  const json* j = geometry_joint(c.model, joint_name);
+  Vec3 Pj, Pi, si, sj;
+  if (!j || !vec3(*j, "point_j_m", Pj) || !vec3(*j, "point_i_m", Pi) || !vec3(*j, "axis_i", si) || !vec3(*j, "axis_j", sj)) {
+    cx.notes.push_back(c.id() + ": model.json has no joint" + (joint_name.empty() ? "" : " " + joint_name) +
+                       " with point_j_m, point_i_m, axis_i, axis_j, not shown");
+    return out;
+  }
+  const double L = num(p, "axis_half_length_m", 0.05);
+  auto seg = [&](const std::string& label, double x0, double y0, double x1, double y1, Style st) {
+    Series s;
+    s.label = label;
+    s.kind = Kind::Segments;
+    s.style = std::move(st);
+    s.x = {x0, x1};
+    s.y = {y0, y1};
+    s.in_legend = false;
+    return s;
+  };
+  const std::string body_j = str(*j, "body_j"), body_i = str(*j, "body_i");
+  Vec3 rj, ri;
+  const json* bj = find_named(c.model, "bodies", body_j);
+  const json* bi = find_named(c.model, "bodies", body_i);
+  if (bj && vec3(*bj, "position_m", rj)) {
+    double dx = rj.v[a] - Pj.v[a], dy = rj.v[b] - Pj.v[b], n = std::hypot(dx, dy);
+    if (n > 0) {
+      Series g = seg(str(labels, "body_j", body_j + " (towards its centre of mass)"), Pj.v[a], Pj.v[b], Pj.v[a] + 0.07 * dx / n,
+                     Pj.v[b] + 0.07 * dy / n, style_of("#d4d4d4", 7.0));
+      g.counted = false;
+      out.series.push_back(std::move(g));
+    }
+  }
+  if (bi && vec3(*bi, "position_m", ri)) {
+    Series g = seg(str(labels, "body_i", body_i + " (to its centre of mass)"), Pi.v[a], Pi.v[b], ri.v[a], ri.v[b], style_of("#d4d4d4", 7.0));
+    g.counted = false;
+    out.series.push_back(std::move(g));
+  }
+  out.series.push_back(seg(str(labels, "link", "link P_j-P_i"), Pj.v[a], Pj.v[b], Pi.v[a], Pi.v[b], style_of("#6b6b6b", 6.0)));
+  Series ax_j = seg(str(labels, "axis_j", "axis s_j (projection)"), Pj.v[a] - L * sj.v[a], Pj.v[b] - L * sj.v[b], Pj.v[a] + L * sj.v[a],
+                    Pj.v[b] + L * sj.v[b], style_of("#d97a00", 2.0));
+  ax_j.arrow = "end";
+  Series ax_i = seg(str(labels, "axis_i", "axis s_i (projection)"), Pi.v[a] - L * si.v[a], Pi.v[b] - L * si.v[b], Pi.v[a] + L * si.v[a],
+                    Pi.v[b] + L * si.v[b], style_of("#6a3d9a", 2.0));
+  ax_i.arrow = "end";
+  out.series.push_back(std::move(ax_j));
+  out.series.push_back(std::move(ax_i));
+  Series coms;
+  coms.label = str(labels, "centres", "centres of mass");
+  coms.kind = Kind::Marker;
+  coms.counted = false;
+  coms.style = style_of("#333333", 4.0);
+  if (bi && vec3(*bi, "position_m", ri)) {
+    coms.x.push_back(ri.v[a]);
+    coms.y.push_back(ri.v[b]);
+  }
+  out.series.push_back(std::move(coms));
+  Series pts;
+  pts.label = str(labels, "points", "P_j, P_i");
+  pts.kind = Kind::Marker;
+  pts.counted = false;
+  pts.style = style_of("#000000", 3.0);
+  pts.x = {Pj.v[a], Pi.v[a]};
+  pts.y = {Pj.v[b], Pi.v[b]};
+  out.series.push_back(std::move(pts));
   return out;
 }
 
-std::string length_label(const std::string& name) {
-  // "l0.0417" -> "l = 0.0417 m"
-  if (name.size() > 1 && name[0] == 'l') return "l = " + name.substr(1) + " m";
-  return name;
+std::string decimation_note() {
+  return " Series longer than " + std::to_string(kMaxPlotPoints) + " points are decimated for plotting (each of " +
+         std::to_string(kMaxPlotPoints / 4) +
+         " buckets keeps its first point and its extremes in both coordinates); the CSV beside the figure "
+         "holds the plotted points, timeseries.csv every reporting instant.";
 }
 
-FigureSpec fig19(const RunData& run) {
-  FigureSpec f;
-  f.number = "19";
-  f.section = "link-length";
-  f.heading = "The four link-length geometries";
-  f.fig.id = "fig19-link-length-geometry";
-  f.fig.title = "Fig. 19: ankle geometry of the four link lengths in the sagittal plane";
-  f.fig.cols = 2;
-  f.fig.plot_w = 300;
-  f.fig.plot_h = 260;
-  const std::string kAxisJ = "#d97a00", kAxisI = "#6a3d9a", kBody = "#333333";
-  f.fig.legend = {{"talus (massless link) P_j\u2013P_i", style_of("#6b6b6b", 5.0), Kind::Line},
-                  {"talocrural axis s_j", style_of(kAxisJ, 2.0), Kind::Line},
-                  {"talocalcaneal axis s_i", style_of(kAxisI, 2.0), Kind::Line},
-                  {"main foot's centre of mass", style_of(kBody, 4.0), Kind::Marker}};
-  std::size_t k = 0;
-  for (const CaseData* c : link_cases(run)) {
-    Panel p;
-    p.title = letter(k++) + length_label(c->name);
-    p.xlabel = kLabelX;
-    p.ylabel = kLabelZ;
-    p.xname = "x [m]";
-    p.yname = "z [m]";
-    p.equal_aspect = true;
-    const json* j = ankle_joint(c->model);
-    Vec3 Pj, Pi, si, sj;
-    if (!j || !vec3(*j, "point_j_m", Pj) || !vec3(*j, "point_i_m", Pi) || !vec3(*j, "axis_i", si) ||
-        !vec3(*j, "axis_j", sj)) {
-      f.notes.push_back(c->id() + ": model.json has no ankle joint with point_j_m, point_i_m, axis_i, axis_j, not shown");
-      f.fig.panels.push_back(std::move(p));
-      continue;
-    }
-    const double L = 0.05;  // drawn axis half-length [m]
-    auto seg = [](const std::string& label, Vec3 a, Vec3 b, Style st) {
-      Series s;
-      s.label = label;
-      s.kind = Kind::Segments;
-      s.style = std::move(st);
-      s.x = {a.x, b.x};
-      s.y = {a.z, b.z};
-      s.in_legend = false;
-      return s;
-    };
-    // segment guides: the leg upward from P_j towards its centre of mass, the foot from P_i to its centre of mass
-    std::string leg_name = j->value("body_j", "leg"), foot_name = j->value("body_i", "main_foot");
-    Vec3 rl, rf;
-    const json* bl = body(c->model, leg_name);
-    const json* bf = body(c->model, foot_name);
-    if (bl && vec3(*bl, "position_m", rl)) {
-      double dx = rl.x - Pj.x, dz = rl.z - Pj.z, n = std::hypot(dx, dz);
-      if (n > 0) {
-        Series g = seg("leg (towards its centre of mass)", Pj, {Pj.x + 0.07 * dx / n, 0, Pj.z + 0.07 * dz / n},
-                       style_of("#d4d4d4", 7.0));
-        g.counted = false;
-        p.series.push_back(std::move(g));
-      }
-    }
-    if (bf && vec3(*bf, "position_m", rf)) {
-      Series g = seg("main foot (to its centre of mass)", Pi, rf, style_of("#d4d4d4", 7.0));
-      g.counted = false;
-      p.series.push_back(std::move(g));
-    }
-    p.series.push_back(seg("talus P_j-P_i", Pj, Pi, style_of("#6b6b6b", 6.0)));
-    Series ax_j = seg("talocrural axis s_j (x-z projection)", {Pj.x - L * sj.x, 0, Pj.z - L * sj.z},
-                      {Pj.x + L * sj.x, 0, Pj.z + L * sj.z}, style_of(kAxisJ, 2.0));
-    ax_j.arrow = "end";
-    Series ax_i = seg("talocalcaneal axis s_i (x-z projection)", {Pi.x - L * si.x, 0, Pi.z - L * si.z},
-                      {Pi.x + L * si.x, 0, Pi.z + L * si.z}, style_of(kAxisI, 2.0));
-    ax_i.arrow = "end";
-    p.series.push_back(std::move(ax_j));
-    p.series.push_back(std::move(ax_i));
-    Series coms;
-    coms.label = "centres of mass";
-    coms.kind = Kind::Marker;
-    coms.counted = false;
-    coms.style = style_of(kBody, 4.0);
-    if (c->model.contains("bodies") && c->model["bodies"].is_array())
-      for (const json& bd : c->model["bodies"]) {
-        Vec3 r;
-        if (bd.value("name", "") != foot_name) continue;  // the leg's and the toes' would only widen the panel
-        if (vec3(bd, "position_m", r)) {
-          coms.x.push_back(r.x);
-          coms.y.push_back(r.z);
-        }
-      }
-    p.series.push_back(std::move(coms));
-    Series pts;
-    pts.label = "P_j, P_i";
-    pts.kind = Kind::Marker;
-    pts.counted = false;
-    pts.style = style_of("#000000", 3.0);
-    pts.x = {Pj.x, Pi.x};
-    pts.y = {Pj.z, Pi.z};
-    p.series.push_back(std::move(pts));
-    f.fig.panels.push_back(std::move(p));
-  }
-  f.caption = "Sagittal-plane schematic of the link-length cases, drawn from each case's model.json: the talocrural "
-              "centre P_j on the leg, the talocalcaneal centre P_i on the main foot, the talus as the grey link "
-              "between them, the two joint axes projected onto the x-z plane (drawn 0.1 m long; the talocrural axis runs "
-              "almost mediolaterally, so its projection is short), the main foot's centre of mass (dot) and, light grey, "
-              "the leg and the foot; equal scales on both axes. This geometry is not printed in the "
-              "paper (its Fig. 9 only draws it); SPEC \u00a72 fixes it.";
-  return f;
+void dedupe(std::vector<std::string>& notes) {
+  std::vector<std::string> uniq;
+  for (const std::string& n : notes)
+    if (std::find(uniq.begin(), uniq.end(), n) == uniq.end()) uniq.push_back(n);
+  notes = std::move(uniq);
 }
 
-FigureSpec fig20(const RunData& run) {
-  FigureSpec f;
-  Builder b;
-  f.number = "20";
-  f.section = "link-length";
-  f.heading = "Foot centre of mass for the four link lengths";
-  f.fig.id = "fig20-link-length-com";
-  f.fig.title = "Fig. 20: trajectory of the main foot's centre of mass for the four link lengths";
-  f.fig.cols = 2;
-  auto cases = link_cases(run);
-  const Plane* planes[2] = {&kTransverse, &kFrontal};
-  for (std::size_t k = 0; k < 2; ++k) {
-    Panel p = plane_panel(letter(k) + planes[k]->title, *planes[k]);
-    const CaseData* first = nullptr;
-    std::vector<std::string> dummy;
-    for (std::size_t i = 0; i < cases.size(); ++i) {
-      const CaseData* c = usable(run, cases[i]->study, cases[i]->name, k == 0 ? f.notes : dummy);
-      if (!c) continue;
-      if (!first) first = c;
-      p.series.push_back(b.line(*c, planes[k]->a, planes[k]->b, length_label(c->name), style_of(ramp(i, cases.size()))));
+FigureSpec declared(const RunData& run, const json& f, const std::string& study) {
+  Context cx{run, study, false, {}};
+  FigureSpec out;
+  out.fig.id = str(f, "id");
+  out.fig.title = str(f, "title", str(f, "heading", out.fig.id));
+  out.heading = str(f, "heading", out.fig.title);
+  out.caption = str(f, "caption");
+  out.number = str(f, "number");
+  out.paper_ref = str(f, "paper_ref");
+  out.section = str(f, "section", study);
+  out.fig.cols = static_cast<int>(num(f, "cols", 2));
+  out.fig.plot_w = num(f, "panel_width", 330);
+  out.fig.plot_h = num(f, "panel_height", 230);
+  for (const json& l : get(f, "legend").is_array() ? get(f, "legend") : json::array())
+    out.fig.legend.push_back({str(l, "label"), style_of(str(l, "color", "#000000"), num(l, "width", 1.4), str(l, "dash")),
+                              str(l, "kind") == "marker" ? Kind::Marker : Kind::Line});
+  for (const json& p : get(f, "panels").is_array() ? get(f, "panels") : json::array()) {
+    const std::string kind = str(p, "kind", "line");
+    if (kind == "bars") {
+      out.fig.panels.push_back(bars_panel(cx, p));
+    } else if (kind == "joint_geometry") {
+      const auto cases = resolve(cx, get(p, "cases"));
+      const json& titles = get(p, "titles");
+      for (std::size_t i = 0; i < cases.size(); ++i) {
+        const std::string t = titles.is_array() && i < titles.size() && titles[i].is_string() ? titles[i].get<std::string>()
+                                                                                              : letter(i) + case_label(*cases[i]);
+        out.fig.panels.push_back(geometry_panel(cx, p, *cases[i], t));
+      }
+    } else {
+      out.fig.panels.push_back(plot_panel(cx, p, kind));
     }
-    if (first) p.series.push_back(initial_marker(*first, planes[k]->a, planes[k]->b));
-    f.fig.panels.push_back(std::move(p));
   }
-  f.caption = "Trajectory of the centre of mass of the main foot in the (a) transverse and (b) frontal planes for "
-              "the four massless-link lengths (colour ramp from l = 0, the classical joint, in red to the longest "
-              "link in dark blue); range of motion not restricted.";
-  return finish(std::move(f), b);
+  out.decimated = cx.decimated;
+  if (out.decimated) out.caption += decimation_note();
+  out.notes = std::move(cx.notes);
+  dedupe(out.notes);
+  return out;
 }
 
 // ---------------------------------------------------------------------------------------------
-// beyond the paper: one panel per study, every case of the study
-struct StudyCase {
-  const CaseData* c;
-  Style st;
-  std::string label;
-};
-std::vector<StudyCase> study_cases(const RunData& run, const std::string& study, std::vector<std::string>& notes) {
-  std::vector<StudyCase> out;
-  std::vector<const CaseData*> all;
+// the default figures of a study
+
+std::vector<const CaseData*> study_cases(const RunData& run, const std::string& study) {
+  std::vector<const CaseData*> out;
   for (const CaseData& c : run.cases)
-    if (c.study == study) all.push_back(&c);
-  for (std::size_t i = 0; i < all.size(); ++i) {
-    const CaseData* c = usable(run, study, all[i]->name, notes);
-    if (!c) continue;
-    Style st;
-    const std::string& n = c->name;
-    if (study == "link-length") {
-      st = style_of(ramp(i, all.size()));
-    } else {
-      bool modified = n.rfind("modified", 0) == 0;
-      bool damped = n.find("damped") != std::string::npos;
-      st = style_of(modified ? svg::kModified : svg::kClassical, 1.4, damped ? "6 4" : "");
+    if (c.study == study) out.push_back(&c);
+  return out;
+}
+
+// columns present in at least one ok case of the study
+bool any_has(const std::vector<const CaseData*>& cs, const std::string& col) {
+  for (const CaseData* c : cs)
+    if (c->ok() && c->ts->has(col)) return true;
+  return false;
+}
+
+json series_all(const std::string& study) { return json::array({{{"cases", study + "/*"}}}); }
+
+// an element's outputs: "<element>.<output>" columns grouped by element; the names of today's files
+// (before element-qualified names) by the force type that writes them
+struct ElementColumns {
+  std::string element;  // element name, or force type for the older names
+  std::vector<std::string> columns;
+};
+std::vector<ElementColumns> element_columns(const std::vector<const CaseData*>& cs) {
+  static const std::set<std::string> base = {"t", "x", "y", "z", "vx", "vy", "vz", "ax", "ay", "az", "energy", "kinetic", "potential",
+                                             "energy_balance", "constraint_norm", "euler_norm_dev"};
+  static const std::vector<std::pair<std::string, std::string>> legacy = {
+      {"latitude_deg", "rom_cone"}, {"longitude_deg", "rom_cone"}, {"sigma_max_deg", "rom_cone"}, {"kappa_deg", "rom_cone"},
+      {"m_mr", "rom_cone"},         {"stored", "rom_cone"},        {"m_d", "joint_damper"},       {"damper_work", "joint_damper"}};
+  std::vector<ElementColumns> out;
+  const CaseData* first = nullptr;
+  for (const CaseData* c : cs)
+    if (c->ok()) {
+      first = c;
+      break;
     }
-    out.push_back({c, st, study == "link-length" ? length_label(n) : n});
+  if (!first) return out;
+  for (const std::string& col : first->ts->columns) {
+    if (base.count(col)) continue;
+    std::string element;
+    if (auto dot = col.find('.'); dot != std::string::npos) element = col.substr(0, dot);
+    else
+      for (const auto& [name, type] : legacy)
+        if (name == col) element = type;
+    if (element.empty()) continue;
+    auto it = std::find_if(out.begin(), out.end(), [&](const ElementColumns& e) { return e.element == element; });
+    if (it == out.end()) out.push_back({element, {col}});
+    else it->columns.push_back(col);
   }
   return out;
 }
 
-const char* kStudies[3][2] = {{"free-motion", "free motion"}, {"range-of-motion", "range of motion"}, {"link-length", "link length"}};
-
-FigureSpec fig_by_study(const RunData& run, const std::string& id, const std::string& col, const std::string& ylabel,
-                        bool log_y) {
-  FigureSpec f;
-  Builder b;
-  f.section = "beyond";
-  f.fig.id = id;
-  f.fig.cols = 3;
-  f.fig.plot_w = 270;
-  for (std::size_t k = 0; k < 3; ++k) {
-    Panel p;
-    p.title = letter(k) + kStudies[k][1];
-    p.xlabel = kLabelT;
-    p.ylabel = ylabel;
-    p.xname = "t [s]";
-    p.yname = col;
-    p.log_y = log_y;
-    for (const StudyCase& sc : study_cases(run, kStudies[k][0], f.notes)) {
-      if (!sc.c->ts->has(col)) {
-        f.notes.push_back(sc.c->id() + ": timeseries.csv has no column " + col);
-        continue;
+// an element is enabled in a case when its model.json entry (by name, or the first of that type)
+// does not say "enabled": false
+bool enabled_somewhere(const std::vector<const CaseData*>& cs, const std::string& element) {
+  for (const CaseData* c : cs) {
+    const json& forces = get(c->model, "forces");
+    if (!forces.is_array()) return true;  // no model to tell: show it
+    for (const json& f : forces)
+      if (str(f, "name") == element || str(f, "type") == element) {
+        if (flag(f, "enabled", true)) return true;
+        break;
       }
-      Series s = b.line(*sc.c, "t", col, sc.label, sc.st);
-      p.series.push_back(std::move(s));
-    }
-    f.fig.panels.push_back(std::move(p));
+    bool named = false;
+    for (const json& f : forces) named = named || str(f, "name") == element || str(f, "type") == element;
+    if (!named) return true;  // an output of a joint or of something the model does not list as a force
   }
-  return finish(std::move(f), b);
+  return false;
 }
 
-FigureSpec fig_constraint(const RunData& run) {
-  FigureSpec f = fig_by_study(run, "constraint-violation", "constraint_norm", "\u2016\u03a6\u2016 (2-norm)", true);
-  f.heading = "Constraint violation";
-  f.fig.title = "Constraint violation over time";
-  f.caption = "2-norm of the constraint vector \u03a6 over time for every case (logarithmic axis; exact zeros are "
-              "not drawn). Classical red, modified blue, damped cases dashed; link lengths on the colour ramp." +
-              (f.decimated ? decimation_note() : "");
-  return f;
-}
-
-FigureSpec fig_energy_balance(const RunData& run) {
-  FigureSpec f = fig_by_study(run, "energy-balance", "energy_balance", "energy balance residual [J]", false);
-  f.heading = "Energy balance residual";
-  f.fig.title = "Energy balance residual over time";
-  f.caption = "Residual of the energy balance, kinetic + gravitational + stored cone energy \u2212 damper work, "
-              "minus its value at t = 0 (J): zero for an exact integration, so it measures the integrator's and the "
-              "constraint stabilization's energy error." +
-              (f.decimated ? decimation_note() : "");
-  return f;
-}
-
-FigureSpec fig_latitude(const RunData& run) {
-  FigureSpec f;
-  Builder b;
-  f.section = "beyond";
-  f.heading = "Latitude against the cone's limit";
-  f.fig.id = "latitude-vs-sigma-max";
-  f.fig.title = "Latitude of the foot's anterior axis against the cone's limit sigma_max";
-  f.fig.cols = 2;
-  const char* cases[6][2] = {{"free-motion", "classical"},       {"free-motion", "modified"},
-                             {"range-of-motion", "classical"},   {"range-of-motion", "modified"},
-                             {"range-of-motion", "classical-damped"}, {"range-of-motion", "modified-damped"}};
-  for (std::size_t k = 0; k < 6; ++k) {
-    Panel p;
-    p.title = letter(k) + std::string(cases[k][0]) + "/" + cases[k][1];
-    p.xlabel = kLabelT;
-    p.ylabel = "angle [\u00b0]";
-    p.xname = "t [s]";
-    p.yname = "angle [deg]";
-    p.y_from_zero = true;
-    const CaseData* c = usable(run, cases[k][0], cases[k][1], f.notes);
-    if (has_cols(c, {"latitude_deg", "sigma_max_deg"})) {
-      bool modified = std::string(cases[k][1]).rfind("modified", 0) == 0;
-      p.series.push_back(b.line(*c, "t", "sigma_max_deg", "limit \u03c3_max(\u03c8)", style_of("#222222", 1.1, "5 3")));
-      p.series.push_back(b.line(*c, "t", "latitude_deg", modified ? "latitude \u03c3, modified" : "latitude \u03c3, classical",
-                                style_of(modified ? svg::kModified : svg::kClassical)));
-    } else if (c) {
-      f.notes.push_back(c->id() + ": timeseries.csv has no latitude_deg or sigma_max_deg");
+std::vector<FigureSpec> study_defaults(const RunData& run, const std::string& study) {
+  std::vector<FigureSpec> out;
+  const auto cs = study_cases(run, study);
+  auto make = [&](const std::string& id, const std::string& heading, const std::string& caption, int cols, json panels) {
+    json f = {{"id", id}, {"heading", heading}, {"title", heading + " (" + study + ")"}, {"caption", caption}, {"cols", cols},
+              {"panels", std::move(panels)}, {"section", study}};
+    if (cols == 3) f["panel_width"] = 270;
+    out.push_back(declared(run, f, study));
+  };
+  const json all = series_all(study);
+  make(study + "-com", "Centre of mass of the observed body",
+       "Trajectory of the observed body's centre of mass in the (a) sagittal (x-z), (b) transverse (x-y) and (c) frontal "
+       "(y-z) planes, every case of the study overlaid; the green marker is the initial position.",
+       3,
+       {{{"title", "(a) sagittal plane"}, {"kind", "trajectory"}, {"x", "x"}, {"y", "z"}, {"series", all}},
+        {{"title", "(b) transverse plane"}, {"kind", "trajectory"}, {"x", "x"}, {"y", "y"}, {"series", all}},
+        {{"title", "(c) frontal plane"}, {"kind", "trajectory"}, {"x", "y"}, {"y", "z"}, {"series", all}}});
+  json kin = json::array();
+  std::size_t k = 0;
+  for (const char* a : {"x", "y", "z"})
+    for (const char* d : {"v", "a"}) {
+      const std::string col = std::string(d) + a;
+      kin.push_back({{"title", letter(k++) + (d[0] == 'v' ? "velocity " : "acceleration ") + a}, {"y", col}, {"series", all}});
     }
-    f.fig.panels.push_back(std::move(p));
+  make(study + "-velocity-acceleration", "Velocity and acceleration",
+       "Velocity (a, c, e) and acceleration (b, d, f) of the observed body's centre of mass along x, y and z against time, "
+       "every case of the study overlaid.",
+       2, kin);
+  json en = json::array();
+  k = 0;
+  for (const char* col : {"energy", "energy_balance", "constraint_norm"})
+    if (any_has(cs, col)) {
+      json p = {{"title", letter(k++) + quantity(col).label}, {"y", col}, {"series", all}};
+      if (std::string(col) == "constraint_norm") p["log_y"] = true;
+      en.push_back(p);
+    }
+  if (!en.empty())
+    make(study + "-energy-constraints", "Energy, energy balance and constraints",
+         "Mechanical energy (kinetic + potential), the residual of the energy balance (kinetic + potential + stored "
+         "energy - work of the dissipative elements, minus its value at t = 0: zero for an exact integration) and the "
+         "2-norm of the constraint vector (logarithmic axis), every case of the study overlaid.",
+         static_cast<int>(en.size()), en);
+  for (const ElementColumns& e : element_columns(cs)) {
+    if (!enabled_somewhere(cs, e.element)) continue;
+    json panels = json::array();
+    k = 0;
+    for (const std::string& col : e.columns) {
+      const std::string out_name = col.substr(col.find('.') == std::string::npos ? 0 : col.find('.') + 1);
+      if (out_name == "sigma_max_deg") continue;  // drawn with the latitude
+      json series = json::array();
+      if (out_name == "latitude_deg") {
+        const std::string limit = col.substr(0, col.size() - std::string("latitude_deg").size()) + "sigma_max_deg";
+        if (std::find(e.columns.begin(), e.columns.end(), limit) != e.columns.end())
+          series.push_back({{"cases", study + "/*"}, {"y", limit}, {"label", "{label}: limit"}, {"dash", "5 3"}, {"width", 1.1}});
+        series.push_back({{"cases", study + "/*"}, {"y", col}});
+      } else {
+        series.push_back({{"cases", study + "/*"}, {"y", col}});
+      }
+      panels.push_back({{"title", letter(k++) + quantity(col).label}, {"y", col}, {"series", series}});
+    }
+    if (panels.empty()) continue;
+    make(study + "-" + e.element, "Outputs of " + e.element,
+         "What the element " + e.element + " reports, against time, every case of the study overlaid" +
+             (std::find_if(e.columns.begin(), e.columns.end(), [](const std::string& c) { return c.size() >= 12 && c.compare(c.size() - 12, 12, "latitude_deg") == 0; }) != e.columns.end()
+                  ? "; the latitude is drawn with its limit (dashed)."
+                  : "."),
+         2, panels);
   }
-  f.caption = "Latitude \u03c3 of the main foot's anterior axis in the cone's frame (solid) against the cone's limit "
-              "\u03c3_max at the current longitude \u03c8 (dashed): where the solid line rises above the dashed one the "
-              "foot is outside the range of motion. Free motion (a, b) has no cone, so \u03c3 may exceed \u03c3_max "
-              "freely (finding 5).";
-  return finish(std::move(f), b);
+  // cost of the study's cost runs, one panel per horizon
+  std::vector<double> horizons;
+  for (const CostRow& r : run.cost)
+    if (r.study == study && std::find(horizons.begin(), horizons.end(), r.horizon_s) == horizons.end()) horizons.push_back(r.horizon_s);
+  if (!horizons.empty()) {
+    json panels = json::array();
+    json cases = json::array(), cats = json::array();
+    for (const CaseData* c : cs) {
+      cases.push_back(c->id());
+      cats.push_back(c->name);
+    }
+    k = 0;
+    for (double h : horizons)
+      panels.push_back({{"title", letter(k++) + svg::general(h) + " s of simulated time"}, {"kind", "bars"}, {"horizon_s", h},
+                        {"categories", cats}, {"series", json::array({{{"label", "nfe + nfe_ls"}, {"color", "#1f5fbf"}, {"cases", cases}}})}});
+    make(study + "-cost", "Computational cost",
+         "CVODE right-hand-side evaluations (nfe + nfe_ls) of the study's cost runs (cost.csv), per case and horizon.",
+         static_cast<int>(std::min<std::size_t>(horizons.size(), 2)), panels);
+  }
+  return out;
 }
 
 }  // namespace
 
+std::vector<FigureSpec> default_figures(const RunData& run) {
+  std::vector<std::string> studies;
+  for (const CaseData& c : run.cases)
+    if (std::find(studies.begin(), studies.end(), c.study) == studies.end()) studies.push_back(c.study);
+  std::vector<FigureSpec> out;
+  for (const std::string& s : studies)
+    for (FigureSpec& f : study_defaults(run, s)) out.push_back(std::move(f));
+  return out;
+}
+
 std::vector<FigureSpec> build_figures(const RunData& run) {
   std::vector<FigureSpec> out;
-  out.push_back(fig10(run));
-  out.push_back(fig12(run));
-  out.push_back(fig13(run));
-  out.push_back(fig14(run));
-  out.push_back(fig17(run));
-  out.push_back(fig18(run));
-  out.push_back(fig19(run));
-  out.push_back(fig20(run));
-  out.push_back(fig_constraint(run));
-  out.push_back(fig_energy_balance(run));
-  out.push_back(fig_latitude(run));
-  out.push_back(fig_cost_5s(run));
-  // the same case note is raised once per panel; keep each once
-  for (FigureSpec& f : out) {
-    std::vector<std::string> uniq;
-    for (const std::string& n : f.notes)
-      if (std::find(uniq.begin(), uniq.end(), n) == uniq.end()) uniq.push_back(n);
-    f.notes = std::move(uniq);
+  bool any = false;
+  const json& ex = run.experiment;
+  if (get(ex, "figures").is_array()) {
+    any = true;
+    for (const json& f : ex["figures"]) out.push_back(declared(run, f, ""));
   }
+  if (get(ex, "studies").is_array())
+    for (const json& s : ex["studies"])
+      if (get(s, "figures").is_array()) {
+        any = true;
+        for (const json& f : s["figures"]) out.push_back(declared(run, f, str(s, "id")));
+      }
+  if (!any) return default_figures(run);
+  return out;
+}
+
+// ---------------------------------------------------------------------------------------------
+
+const std::vector<PanelKind>& panel_kinds() {
+  static const std::vector<PanelKind> kinds = {
+      {"line", "y against x (default t) for each series", {"title", "x", "y", "series", "log_y", "y_from_zero", "initial_marker"}},
+      {"trajectory", "a path in a plane (x against y), with the initial position marked",
+       {"title", "x", "y", "series", "equal_aspect", "initial_marker"}},
+      {"phase", "a phase portrait: one quantity against its derivative", {"title", "x", "y", "series", "initial_marker"}},
+      {"bars", "solver counters (default nfe + nfe_ls) of the cost runs of one horizon, a group per category",
+       {"title", "counters", "horizon_s", "categories", "category_axis", "series"}},
+      {"joint_geometry", "a joint's points and axes from each case's model.json, projected on a plane; one panel per case",
+       {"title", "cases", "titles", "joint", "plane", "labels", "axis_half_length_m"}},
+  };
+  return kinds;
+}
+
+namespace {
+void check_keys(const json& o, const std::string& ptr, const std::vector<std::string>& keys, std::vector<std::string>& out) {
+  if (!o.is_object()) {
+    out.push_back(ptr + ": expected an object, got " + o.dump());
+    return;
+  }
+  for (auto it = o.begin(); it != o.end(); ++it)
+    if (std::find(keys.begin(), keys.end(), it.key()) == keys.end())
+      out.push_back(ptr + "/" + it.key() + ": expected one of " + joined(keys, ", ") + ", got \"" + it.key() + "\"");
+}
+
+void check_figures(const json& figs, const std::string& ptr, std::vector<std::string>& out, std::set<std::string>& ids) {
+  if (!figs.is_array()) {
+    out.push_back(ptr + ": expected a list of figures");
+    return;
+  }
+  for (std::size_t i = 0; i < figs.size(); ++i) {
+    const json& f = figs[i];
+    const std::string fp = ptr + "/" + std::to_string(i);
+    check_keys(f, fp, {"id", "title", "heading", "caption", "number", "paper_ref", "section", "cols", "panel_width", "panel_height", "legend", "panels"}, out);
+    if (!f.is_object()) continue;
+    const std::string id = str(f, "id");
+    if (id.empty() || id.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789._-") != std::string::npos || id[0] == '.')
+      out.push_back(fp + "/id: expected a file stem of letters, digits, '.', '_' and '-', got " + get(f, "id").dump());
+    else if (!ids.insert(id).second)
+      out.push_back(fp + "/id: expected a figure id not used before, got \"" + id + "\"");
+    for (const char* k : {"title", "heading", "caption", "number", "paper_ref", "section"})
+      if (f.contains(k) && !f[k].is_string()) out.push_back(fp + "/" + k + ": expected a string, got " + f[k].dump());
+    for (const char* k : {"cols", "panel_width", "panel_height"})
+      if (f.contains(k) && !(f[k].is_number() && f[k].get<double>() >= 1 && f[k].get<double>() <= 4000))
+        out.push_back(fp + "/" + k + ": expected a number from 1 to 4000, got " + f[k].dump());
+    if (!get(f, "panels").is_array() || f["panels"].empty()) {
+      out.push_back(fp + "/panels: expected a list of panels, got " + (f.contains("panels") ? f["panels"].dump() : std::string("nothing")));
+      continue;
+    }
+    for (std::size_t k = 0; k < f["panels"].size(); ++k) {
+      const json& p = f["panels"][k];
+      const std::string pp = fp + "/panels/" + std::to_string(k);
+      const std::string kind = str(p, "kind", "line");
+      const auto it = std::find_if(panel_kinds().begin(), panel_kinds().end(), [&](const PanelKind& x) { return x.name == kind; });
+      if (it == panel_kinds().end()) {
+        std::vector<std::string> names;
+        for (const PanelKind& x : panel_kinds()) names.push_back(x.name);
+        out.push_back(pp + "/kind: expected one of " + joined(names, ", ") + ", got " + p["kind"].dump());
+        continue;
+      }
+      std::vector<std::string> keys = it->keys;
+      keys.push_back("kind");
+      check_keys(p, pp, keys, out);
+      if (kind == "joint_geometry") {
+        if (selectors(get(p, "cases")).empty()) out.push_back(pp + "/cases: expected a case selector (\"study/case\", \"study/*\" or a list)");
+        continue;
+      }
+      if ((kind == "trajectory" || kind == "phase") && !get(p, "x").is_string()) out.push_back(pp + "/x: expected a column name");
+      if (kind != "bars" && !get(p, "y").is_string()) {
+        bool all_series_y = get(p, "series").is_array() && !p["series"].empty();
+        if (all_series_y)
+          for (const json& s : p["series"]) all_series_y = all_series_y && get(s, "y").is_string();
+        if (!all_series_y) out.push_back(pp + "/y: expected a column name (or one in every series)");
+      }
+      if (!get(p, "series").is_array() || p["series"].empty()) {
+        out.push_back(pp + "/series: expected a list of series");
+        continue;
+      }
+      for (std::size_t q = 0; q < p["series"].size(); ++q) {
+        const json& s = p["series"][q];
+        const std::string sp = pp + "/series/" + std::to_string(q);
+        check_keys(s, sp, {"case", "cases", "label", "x", "y", "color", "colors", "width", "widths", "dash", "dashes"}, out);
+        if (selectors(s.contains("case") ? get(s, "case") : get(s, "cases")).empty())
+          out.push_back(sp + ": expected \"case\" or \"cases\": \"study/case\", \"study/*\" or a list of them");
+      }
+    }
+  }
+}
+}  // namespace
+
+std::vector<std::string> validate_figures(const json& experiment) {
+  std::vector<std::string> out;
+  std::set<std::string> ids;
+  if (experiment.contains("figures")) check_figures(experiment["figures"], "/figures", out, ids);
+  if (get(experiment, "studies").is_array())
+    for (std::size_t i = 0; i < experiment["studies"].size(); ++i)
+      if (get(experiment["studies"][i], "figures").is_array() || experiment["studies"][i].contains("figures"))
+        check_figures(experiment["studies"][i]["figures"], "/studies/" + std::to_string(i) + "/figures", out, ids);
   return out;
 }
 

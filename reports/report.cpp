@@ -4,7 +4,9 @@
 // leaves the previous report as it was.
 #include "reports/report.h"
 
+#include <algorithm>
 #include <cmath>
+#include <map>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -23,20 +25,6 @@ namespace mu = kainjow::mustache;
 
 namespace talus::reports {
 namespace {
-
-// the paper's statements (SPEC §6), used where findings.json gives none
-const char* kStatements[9] = {
-    "Sagittal trajectories of the two models hardly differ; transverse and frontal ones do.",
-    "Mediolateral amplitude is larger with the modified joint.",
-    "The foot drifts laterally (-y) with the classical joint and medially (+y) with the modified.",
-    "Mediolateral velocity and acceleration are larger with the modified joint and of opposite sign.",
-    "Without ROM, plantarflexion exceeds 35\u00b0 in both models.",
-    "Without dissipation, mechanical energy dips at each limit contact and recovers; with dissipation it falls "
-    "to a plateau.",
-    "With dissipation the plantarflexion limit is reached at about 0.73 s (classical) and 0.43 s (modified).",
-    "The modified joint costs slightly more function evaluations without ROM, clearly more with ROM.",
-    "As l grows, the foot COM moves progressively medially and its amplitude grows.",
-};
 
 std::string html_escape(const std::string& s) { return mu::html_escape<std::string>(s); }
 
@@ -127,22 +115,17 @@ mu::data findings_data(const RunData& run, mu::data& root) {
   const json* list = nullptr;
   if (run.findings.is_object() && run.findings.contains("findings") && run.findings["findings"].is_array())
     list = &run.findings["findings"];
-  else if (run.findings.is_array())
-    list = &run.findings;
-  int confirmed = 0, total = 0;
+  int confirmed = 0, not_confirmed = 0, not_evaluated = 0;
   if (list) {
     for (const json& f : *list) {
       mu::data row;
-      int id = get(f, "id").is_number_integer() ? get(f, "id").get<int>() : total + 1;
-      row.set("id", std::to_string(id));
-      std::string st = str(f, "statement");
-      if (st.empty() && id >= 1 && id <= 9) st = kStatements[id - 1];
-      row.set("statement", st);
+      const json& id = get(f, "id");
+      row.set("id", id.is_string() ? id.get<std::string>() : id.dump());
+      row.set("statement", str(f, "statement"));
       std::string verdict = str(f, "verdict", "not evaluated");
       row.set("verdict", verdict);
       row.set("verdict_class", verdict == "confirmed" ? "confirmed" : verdict == "not confirmed" ? "not-confirmed" : "other");
-      if (verdict == "confirmed") ++confirmed;
-      ++total;
+      (verdict == "confirmed" ? confirmed : verdict == "not confirmed" ? not_confirmed : not_evaluated)++;
       mu::list nums;
       const json& n = get(f, "numbers");
       if (n.is_object())
@@ -157,16 +140,18 @@ mu::data findings_data(const RunData& run, mu::data& root) {
       rows.push_back(row);
     }
   }
+  const int total = confirmed + not_confirmed + not_evaluated;
   std::string summary;
   if (!list) {
-    summary = "Findings not evaluated (no findings.json).";
-    root.set("findings_missing", "findings.json is missing or has no \"findings\" list; the nine findings were not evaluated.");
+    summary = "Claims not evaluated (no findings.json).";
+    root.set("findings_missing", "findings.json is missing or has no \"findings\" list; the claims were not evaluated.");
+  } else if (total == 0) {
+    summary = "The experiment declares no claims.";
   } else {
-    summary = std::to_string(confirmed) + " of " + std::to_string(total) + " findings of the paper confirmed";
-    if (total - confirmed > 0) summary += ", " + std::to_string(total - confirmed) + " not confirmed";
+    summary = std::to_string(confirmed) + " of " + std::to_string(total) + " claims confirmed";
+    if (not_confirmed > 0) summary += ", " + std::to_string(not_confirmed) + " not confirmed";
+    if (not_evaluated > 0) summary += ", " + std::to_string(not_evaluated) + " not evaluated (their cases are not in this run)";
     summary += ".";
-    if (total != 9)
-      root.set("findings_missing", "findings.json lists " + std::to_string(total) + " findings, SPEC \u00a76 has nine.");
   }
   root.set("findings_summary", summary);
   root.set("has_findings", list != nullptr && total > 0);
@@ -219,28 +204,117 @@ mu::data cost_rows(const RunData& run) {
   return mu::data(rows);
 }
 
+// a report section: declared in the experiment's "report": {"sections": [...]}, else one per study
 struct SectionDef {
-  const char* key;
-  const char* id;
-  const char* title;
-  const char* intro;
+  std::string id, title, intro;
+  bool cost_table = false;
+  std::string study;  // the study it shows (its case table), "" if none
 };
-const SectionDef kSections[] = {
-    {"free-motion", "free-motion", "Free motion (paper Sect. 6.1)",
-     "Both models released from rest under gravity only, range of motion not restricted, 5 s. Figure numbers follow "
-     "the paper; the snapshots of its Fig. 11 are under Pictures."},
-    {"range-of-motion", "range-of-motion", "Range of motion restricted (paper Sect. 6.2)",
-     "The circumduction cone of SPEC \u00a74 limits the ankle, without and with joint damping. The paper's Figs. 15 "
-     "and 16 (snapshots) are under Pictures."},
-    {"cost", "cost", "Computational cost (paper Fig. 18)",
-     "CVODE's counters from separate cost runs (cost.csv); wall times depend on the machine and are not compared."},
-    {"link-length", "link-length", "Length of the massless link (paper Sect. 6.3)",
-     "The talus height l \u2208 {0, 0.0360, 0.0417, 0.0474} m; l = 0 is the classical joint. Range of motion not "
-     "restricted."},
-    {"beyond", "beyond", "Beyond the paper",
-     "What the paper could not show: how well the constraints hold, whether the energy balance closes, where the "
-     "foot stands against the cone's limit, and whether the cost ranking holds over the full 5 s."},
-};
+
+const json* study_json(const RunData& run, const std::string& id) {
+  const json& st = get(run.experiment, "studies");
+  if (st.is_array())
+    for (const json& s : st)
+      if (str(s, "id") == id) return &s;
+  return nullptr;
+}
+
+std::vector<std::string> run_studies(const RunData& run) {
+  std::vector<std::string> out;
+  const json& st = get(run.experiment, "studies");
+  if (st.is_array())
+    for (const json& s : st)
+      if (!str(s, "id").empty()) out.push_back(str(s, "id"));
+  for (const CaseData& c : run.cases)
+    if (std::find(out.begin(), out.end(), c.study) == out.end()) out.push_back(c.study);
+  return out;
+}
+
+std::vector<SectionDef> sections_of(const RunData& run, const std::vector<FigureSpec>& figs) {
+  std::vector<SectionDef> out;
+  const json& declared = get(get(run.experiment, "report"), "sections");
+  const std::vector<std::string> studies = run_studies(run);
+  auto is_study = [&](const std::string& id) { return std::find(studies.begin(), studies.end(), id) != studies.end(); };
+  if (declared.is_array()) {
+    for (const json& s : declared) {
+      SectionDef d{str(s, "id"), str(s, "title", str(s, "id")), str(s, "intro"), get(s, "cost_table").is_boolean() && s["cost_table"].get<bool>(), ""};
+      if (is_study(d.id)) d.study = d.id;
+      out.push_back(d);
+    }
+  } else {
+    for (const std::string& id : studies) {
+      const json* sj = study_json(run, id);
+      out.push_back({id, sj ? str(*sj, "title", id) : id, sj ? str(*sj, "description") : "", false, id});
+    }
+  }
+  // figures whose section is not declared get one of their own, after the others
+  for (const FigureSpec& f : figs) {
+    const std::string id = f.section.empty() ? "figures" : f.section;
+    if (std::none_of(out.begin(), out.end(), [&](const SectionDef& s) { return s.id == id; })) {
+      const json* sj = study_json(run, id);
+      out.push_back({id, sj ? str(*sj, "title", id) : id == "figures" ? "Figures" : id, sj ? str(*sj, "description") : "", false,
+                     is_study(id) ? id : ""});
+    }
+  }
+  if (run.has_cost && std::none_of(out.begin(), out.end(), [](const SectionDef& s) { return s.cost_table; }))
+    out.push_back({"cost", "Cost runs", "CVODE's counters from the separate cost runs (cost.csv); wall times depend on the machine.", true, ""});
+  return out;
+}
+
+// the overrides of a case as the experiment sets them: defaults, then the study's, then the case's
+std::map<std::string, json> effective_overrides(const json& ex, const json& study, const json& c) {
+  std::map<std::string, json> out;
+  for (const json* o : {&get(get(ex, "defaults"), "overrides"), &get(get(study, "defaults"), "overrides"), &get(c, "overrides")})
+    if (o->is_object())
+      for (auto it = o->begin(); it != o->end(); ++it) out[it.key()] = it.value();
+  for (const char* k : {"horizon_s", "report_step_s"}) {
+    json v = get(get(ex, "defaults"), k);
+    if (!get(get(study, "defaults"), k).is_null()) v = get(get(study, "defaults"), k);
+    if (!get(c, k).is_null()) v = get(c, k);
+    if (!v.is_null()) out[k] = v;
+  }
+  return out;
+}
+
+// the study's cases with the settings that differ between them
+mu::data case_table(const RunData& run, const std::string& study, bool& any) {
+  mu::list rows;
+  any = false;
+  const json* sj = study_json(run, study);
+  std::vector<std::pair<const json*, std::map<std::string, json>>> cases;
+  if (sj && get(*sj, "cases").is_array())
+    for (const json& c : (*sj)["cases"]) cases.emplace_back(&c, effective_overrides(run.experiment, *sj, c));
+  std::vector<std::string> keys;
+  for (const auto& [c, o] : cases)
+    for (const auto& [k, v] : o)
+      if (std::find(keys.begin(), keys.end(), k) == keys.end()) keys.push_back(k);
+  std::vector<std::string> differing;
+  for (const std::string& k : keys) {
+    const json* first = nullptr;
+    bool same = true;
+    for (const auto& [c, o] : cases) {
+      auto it = o.find(k);
+      const json* v = it == o.end() ? nullptr : &it->second;
+      if (&cases.front().second == &o) first = v;
+      else if ((v == nullptr) != (first == nullptr) || (v && *v != *first)) same = false;
+    }
+    if (!same) differing.push_back(k);
+  }
+  for (const auto& [c, o] : cases) {
+    mu::data r;
+    r.set("id", study + "/" + str(*c, "id"));
+    r.set("label", str(*c, "label"));
+    std::string set;
+    for (const std::string& k : differing) {
+      auto it = o.find(k);
+      set += (set.empty() ? "" : "; ") + k + " = " + (it == o.end() ? std::string("(model)") : value_text(it->second));
+    }
+    r.set("overrides", set.empty() ? std::string("\u2013") : set);
+    rows.push_back(r);
+    any = true;
+  }
+  return mu::data(rows);
+}
 
 std::string frame_alt_case(const CaseData& c) { return c.id(); }
 
@@ -268,8 +342,16 @@ mu::data pictures_data(const RunData& run, bool& any) {
     for (char& ch : anchor)
       if (!std::isalnum(static_cast<unsigned char>(ch)) && ch != '-') ch = '-';
     d.set("anchor", anchor);
-    if (c.study == "free-motion") d.set("paper_ref", "Fig. 11");
-    if (c.study == "range-of-motion") d.set("paper_ref", c.name.find("damped") != std::string::npos ? "Fig. 16" : "Fig. 15");
+    {  // the case's (else its study's) "report": {"pictures_ref": ...} in the experiment
+      std::string ref;
+      if (const json* sj = study_json(run, c.study)) {
+        ref = str(get(*sj, "report"), "pictures_ref");
+        if (get(*sj, "cases").is_array())
+          for (const json& cj : (*sj)["cases"])
+            if (str(cj, "id") == c.name && !str(get(cj, "report"), "pictures_ref").empty()) ref = str(get(cj, "report"), "pictures_ref");
+      }
+      if (!ref.empty()) d.set("paper_ref", ref);
+    }
     mu::list strips, videos, groups;
     for (const Frame& f : c.strips) {
       mu::data s;
@@ -379,7 +461,7 @@ void model_data(const RunData& run, mu::data& root) {
       joints.push_back(d);
     }
   root.set("joints", joints);
-  mu::list ankle, forces;
+  mu::list ujoints, forces;
   for (const CaseData& c : run.cases) {
     if (!c.model.is_object()) continue;
     if (get(c.model, "joints").is_array())
@@ -395,7 +477,7 @@ void model_data(const RunData& run, mu::data& root) {
         d.set("sj", vec5(get(j, "axis_j")));
         d.set("l", get(j, "link_length_m").is_null() ? std::string(type == "universal" ? "0 (classical)" : "\u2013")
                                                       : value_text(get(j, "link_length_m")));
-        ankle.push_back(d);
+        ujoints.push_back(d);
       }
     mu::data fr;
     fr.set("id", c.id());
@@ -419,7 +501,7 @@ void model_data(const RunData& run, mu::data& root) {
     fr.set("items", items);
     forces.push_back(fr);
   }
-  root.set("ankle", ankle);
+  root.set("universal_joints", ujoints);
   root.set("forces", forces);
 }
 
@@ -516,7 +598,7 @@ Built build(const RunData& run) {
   root.set("css", std::string(kReportCss));
 
   std::string name = str(run.experiment, "name");
-  root.set("title", name.empty() ? std::string("talus report: the ankle joint complex") : "talus report: " + name);
+  root.set("title", name.empty() ? std::string("talus report") : "talus report: " + name);
 
   root.set("findings", findings_data(run, root));
   int n_ok = 0, n_failed = 0;
@@ -531,24 +613,25 @@ Built build(const RunData& run) {
   {
     mu::data t;
     t.set("href", "findings");
-    t.set("label", "Findings of the paper, checked");
+    t.set("label", "Claims, checked");
     toc.push_back(t);
     mu::data c;
     c.set("href", "cases");
     c.set("label", "Cases and their cost");
     toc.push_back(c);
   }
-  int number = 3, beyond = 0;
-  for (const SectionDef& s : kSections) {
+  int number = 3, unnumbered = 0;
+  for (const SectionDef& s : sections_of(run, figs)) {
     mu::list items, children;
     for (const FigureSpec& f : figs) {
-      if (f.section != s.key) continue;
+      if ((f.section.empty() ? "figures" : f.section) != s.id) continue;
       auto [w, h] = svg::figure_size(f.fig);
       mu::data d;
       std::string svg_rel = "figures/" + f.fig.id + ".svg", csv_rel = "figures/" + f.fig.id + ".csv";
       d.set("anchor", f.fig.id);
-      std::string label = f.number.empty() ? "Fig. B" + std::to_string(++beyond) : "Fig. " + f.number;
+      std::string label = "Fig. " + (f.number.empty() ? std::to_string(++unnumbered) : f.number);
       d.set("label", label + ": " + f.heading);
+      if (!f.paper_ref.empty()) d.set("paper_ref", f.paper_ref);
       d.set("svg", svg_rel);
       d.set("csv", csv_rel);
       d.set("svg_name", f.fig.id + ".svg");
@@ -571,9 +654,17 @@ Built build(const RunData& run) {
     sec.set("id", s.id);
     sec.set("number", std::to_string(number));
     sec.set("title", s.title);
-    sec.set("intro", s.intro);
+    if (!s.intro.empty()) sec.set("intro", s.intro);
     sec.set("figures", items);
-    if (std::string(s.key) == "cost" && run.has_cost) {
+    if (!s.study.empty()) {
+      bool any = false;
+      mu::data rows = case_table(run, s.study, any);
+      if (any) {
+        sec.set("case_rows", rows);
+        sec.set("has_case_table", true);
+      }
+    }
+    if (s.cost_table && run.has_cost) {
       sec.set("cost_table", true);
       sec.set("cost_rows", cost_rows(run));
       mu::data ch;

@@ -9,7 +9,7 @@
 
 namespace talus::reports::svg {
 
-// the paper's colours
+// colours of the two joint models of the first experiment set (used by its experiment file and tests)
 inline constexpr const char* kClassical = "#c8201e";  // classical universal joint: red
 inline constexpr const char* kModified = "#1f5fbf";   // modified universal joint: blue
 inline constexpr const char* kInitial = "#1a9a2e";    // initial position: green marker
@@ -56,7 +56,7 @@ struct LegendEntry {
 };
 
 struct Figure {
-  std::string id;     // file stem, e.g. "fig10-free-motion-com"
+  std::string id;     // file stem, e.g. "energy-by-case"
   std::string title;  // accessible title (<title>)
   int cols = 1;
   double plot_w = 330, plot_h = 230;  // size of each panel's plotting area, px

@@ -3,6 +3,7 @@
 #include <regex>
 #include <set>
 
+#include "runner/claims.h"
 #include "runner/model.h"
 
 namespace talus::runner {
@@ -75,12 +76,18 @@ Experiment load_experiment(const std::filesystem::path& file) {
   ex.doc = io::JsonDoc::parse(ex.text, file.string());
   Errors errors;
   ObjectReader top(ex.doc, ex.doc.root(), Pointer(""), errors,
-                   {"name", "description", "model", "defaults", "render", "cost", "studies"});
+                   {"name", "description", "model", "defaults", "render", "cost", "claims", "figures", "report", "studies"});
   top.errors().throw_if_any();
   ex.name = top.string("name").value_or("");
   top.string("description", false);
   auto model_path = top.string("model");
   if (const json* r = top.get("render")) ex.render = *r;
+  if (const json* c = top.array("claims", false)) {
+    ex.claims = *c;
+    for (const auto& [ptr, msg] : claims::validate(*c)) errors.add(ex.doc.where(Pointer("/claims") / ptr) + ": " + msg);
+  }
+  if (const json* f = top.get("figures")) ex.figures = *f;
+  if (const json* r = top.get("report")) ex.report = *r;
   if (!model_path) errors.throw_if_any();
   std::filesystem::path mp = *model_path;
   if (mp.is_relative()) mp = file.parent_path() / mp;
@@ -112,7 +119,7 @@ Experiment load_experiment(const std::filesystem::path& file) {
   if (const json* arr = top.array("studies")) {
     if (arr->empty()) top.error("studies", "at least one study", arr);
     for (size_t k = 0; k < arr->size(); ++k) {
-      ObjectReader s(ex.doc, (*arr)[k], top.path("studies") / k, errors, {"id", "title", "description", "defaults", "cases"});
+      ObjectReader s(ex.doc, (*arr)[k], top.path("studies") / k, errors, {"id", "title", "description", "defaults", "cases", "figures", "report"});
       if (!s.ok()) continue;
       StudySpec study;
       auto sid = s.string("id");
@@ -132,7 +139,7 @@ Experiment load_experiment(const std::filesystem::path& file) {
         if (cases->empty()) s.error("cases", "at least one case", cases);
         for (size_t q = 0; q < cases->size(); ++q) {
           const Pointer cp = s.path("cases") / q;
-          ObjectReader c(ex.doc, (*cases)[q], cp, errors, {"id", "label", "horizon_s", "report_step_s", "solver", "overrides"});
+          ObjectReader c(ex.doc, (*cases)[q], cp, errors, {"id", "label", "horizon_s", "report_step_s", "solver", "overrides", "report"});
           if (!c.ok()) continue;
           CaseSpec cs = sdefaults;
           auto overrides = s_overrides;

@@ -35,6 +35,9 @@ struct Experiment {
   io::JsonDoc doc, model_doc;
   std::vector<StudySpec> studies;
   json render;          // the "render" object, or null
+  json claims;          // the "claims" list (runner/claims.h), or null
+  json figures;         // the "figures" list (checked by the report, reports/figure_spec.h), or null
+  json report;          // the "report" object (section texts), or null
   std::vector<double> cost_horizons_s;
   std::vector<std::string> cost_studies;
   std::vector<const CaseSpec*> all_cases() const;

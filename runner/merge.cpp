@@ -4,7 +4,7 @@
 #include <map>
 
 #include "io/io.h"
-#include "runner/findings.h"
+#include "runner/claims.h"
 
 namespace talus::runner {
 
@@ -66,7 +66,7 @@ RunSummary merge_runs(const std::vector<fs::path>& shards, const fs::path& dir) 
   if (!cost.empty()) io::write_file(dir / "cost.csv", cost_csv(json(cost)));
   io::write_file(dir / "run.log", log);
   io::write_file(dir / "manifest.json", manifest.dump(2) + "\n");
-  io::write_file(dir / "findings.json", evaluate_findings(dir).dump(2) + "\n");
+  io::write_file(dir / "findings.json", claims::evaluate_run(dir).dump(2) + "\n");
   return sum;
 }
 

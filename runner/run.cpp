@@ -13,7 +13,7 @@
 #include <sundials/sundials_config.h>
 
 #include "io/errors.h"
-#include "runner/findings.h"
+#include "runner/claims.h"
 #include "runner/simulate.h"
 
 namespace talus::runner {
@@ -225,7 +225,7 @@ RunSummary run_experiment(const Experiment& ex, const std::filesystem::path& dir
       {"cases", jcases},
       {"cost", jcost}};
   io::write_file(dir / "manifest.json", manifest.dump(2) + "\n");
-  io::write_file(dir / "findings.json", evaluate_findings(dir).dump(2) + "\n");
+  io::write_file(dir / "findings.json", claims::evaluate_run(dir).dump(2) + "\n");
   return sum;
 }
 

@@ -262,11 +262,16 @@ fs::path fixture_source_dir() { return TALUS_REPORTS_FIXTURES; }
 
 void write_fixture(const fs::path& dir, const FixtureOptions& opt) {
   fs::create_directories(dir);
-  const std::string experiment =
-      "{\n  \"name\": \"paper\",\n  \"description\": \"the three analyses of the paper (synthetic test fixture)\",\n"
-      "  \"horizon_s\": 5,\n  \"report_step_s\": 0.001,\n  \"render\": {\"cameras\": [\"front\"], \"video\": {\"camera\": "
-      "\"front\", \"fps\": 30}}\n}\n";
-  write(dir / "experiment.json", experiment);
+  // the paper's figures, report sections, claims and studies, as in experiments/paper.json
+  json experiment = {{"name", "paper"}, {"description", "the three analyses of the paper (synthetic test fixture)"},
+                     {"horizon_s", 5}, {"report_step_s", 0.001},
+                     {"render", {{"cameras", json::array({"front"})}, {"video", {{"camera", "front"}, {"fps", 30}}}}}};
+  {
+    std::ifstream in(fixture_source_dir() / "../../../experiments/paper.json");
+    const json paper = json::parse(in);
+    for (const char* k : {"report", "figures", "claims", "studies"}) experiment[k] = paper[k];
+  }
+  write(dir / "experiment.json", experiment.dump(2) + "\n");
   json man = {{"program", {{"name", "talus"}, {"version", "0.1.0"}}},
               {"libraries", {{"sundials", "6.4.1"}, {"eigen", "3.4.0"}, {"nlohmann_json", "3.11.2"}}},
               {"experiment", {{"file", "experiments/paper.json"},

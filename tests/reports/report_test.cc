@@ -150,7 +150,7 @@ TEST_F(Report, FindingsTableHasNineRowsEachWithNumbers) {
   EXPECT_EQ(rows[6]->attr("data-verdict"), "not confirmed");
   EXPECT_NE(rows[6]->text.find("not confirmed"), std::string::npos);
   EXPECT_EQ(rows[2]->attr("data-verdict"), "confirmed");
-  EXPECT_NE(slurp(dir / "index.html").find("8 of 9 findings of the paper confirmed, 1 not confirmed"), std::string::npos);
+  EXPECT_NE(slurp(dir / "index.html").find("8 of 9 claims confirmed, 1 not confirmed"), std::string::npos);
 }
 
 TEST_F(Report, HtmlIsWellFormedLocalAndComplete) {

@@ -1,5 +1,5 @@
 file(GLOB TALUS_RUNNER_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
-add_executable(talus_runner_tests ${TALUS_RUNNER_TESTS})
+add_executable(talus_runner_tests ${TALUS_RUNNER_TESTS} legacy_findings.cpp)
 target_link_libraries(talus_runner_tests PRIVATE talus_runner GTest::gtest_main)
 target_compile_definitions(talus_runner_tests PRIVATE TALUS_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                            TALUS_BINARY="$<TARGET_FILE:talus>")

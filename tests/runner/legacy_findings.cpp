@@ -1,4 +1,4 @@
-#include "runner/findings.h"
+#include "tests/runner/legacy_findings.h"
 
 #include <algorithm>
 #include <cmath>
@@ -7,7 +7,7 @@
 
 #include "io/io.h"
 
-namespace talus::runner {
+namespace talus::testing::legacy {
 
 namespace {
 
@@ -258,4 +258,4 @@ json evaluate_findings(const fs::path& run) {
   return {{"findings", out}};
 }
 
-}  // namespace talus::runner
+}  // namespace talus::testing::legacy
