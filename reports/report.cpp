@@ -256,7 +256,7 @@ std::vector<SectionDef> sections_of(const RunData& run, const std::vector<Figure
                      is_study(id) ? id : ""});
     }
   }
-  if (run.has_cost && std::none_of(out.begin(), out.end(), [](const SectionDef& s) { return s.cost_table; }))
+  if (!run.cost.empty() && std::none_of(out.begin(), out.end(), [](const SectionDef& s) { return s.cost_table; }))
     out.push_back({"cost", "Cost runs", "CVODE's counters from the separate cost runs (cost.csv); wall times depend on the machine.", true, ""});
   return out;
 }

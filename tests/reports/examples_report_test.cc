@@ -1,0 +1,117 @@
+// Experiments that declare no figures and no claims (experiments/examples/) get a report of their
+// own data: every case of every study plotted in every panel, no empty ("no data") panel, no
+// heading or reference of the paper, and a page that headless Chromium opens with no console or
+// loading error.
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <fstream>
+#include <map>
+#include <regex>
+#include <set>
+
+#include <nlohmann/json.hpp>
+
+#include "tests/reports/test_util.h"
+
+namespace fs = std::filesystem;
+using namespace talus::reports::testing;
+using nlohmann::json;
+
+namespace {
+
+// panel -> series labels (or, for bars, categories) of a figure CSV
+std::map<std::string, std::set<std::string>> panels_of(const std::string& csv, bool& bars) {
+  std::map<std::string, std::set<std::string>> out;
+  std::istringstream in(csv);
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line, "panel,x_quantity,y_quantity,series,x,y");
+  bars = false;
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    std::string cell;
+    bool q = false;
+    for (char ch : line) {
+      if (ch == '"') q = !q;
+      else if (ch == ',' && !q) f.push_back(cell), cell.clear();
+      else cell += ch;
+    }
+    f.push_back(cell);
+    if (f.size() != 6) {
+      ADD_FAILURE() << line;
+      continue;
+    }
+    const bool is_bar = f[1] == "case";
+    bars = bars || is_bar;
+    out[f[0]].insert(is_bar ? f[4] : f[3]);
+  }
+  return out;
+}
+
+class ExampleReport : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(ExampleReport, PlotsEveryCaseWithoutEmptyPanelsOrPaperHeadings) {
+  const fs::path src = fs::path(TALUS_SOURCE_ROOT) / "experiments/examples" / (GetParam() + ".json");
+  const json ex = json::parse(slurp(src));
+  ASSERT_FALSE(ex.contains("figures"));
+  const fs::path dir = fs::temp_directory_path() / ("talus-example-" + GetParam() + "-" + std::to_string(::getpid()));
+  Proc p = run(std::string(TALUS_BINARY) + " run " + src.string() + " --no-render --jobs 2 --out " + dir.string());
+  ASSERT_EQ(p.rc, 0) << p.out << p.err;
+
+  const std::string html = slurp(dir / "index.html");
+  XmlDoc d = parse_xml(html);
+  ASSERT_EQ(d.error, "");
+  // section titles are the experiment's study titles; nothing of the paper
+  std::vector<std::string> h2;
+  for (const Element& e : d.elements)
+    if (e.name == "h2" || e.name == "h3" || e.name == "figcaption") {
+      EXPECT_EQ(std::regex_search(e.text, std::regex("paper|Sect\\. 6|SPEC", std::regex::icase)), false) << e.text;
+      if (e.name == "h2") h2.push_back(e.text);
+    }
+  for (const json& s : ex["studies"])
+    EXPECT_NE(std::find(h2.begin(), h2.end(), "3. " + s["title"].get<std::string>()), h2.end()) << s["title"];
+  EXPECT_EQ(html.find("no data"), std::string::npos);
+  EXPECT_NE(html.find("The experiment declares no claims."), std::string::npos);
+
+  // every case of the study in every panel of every figure
+  std::set<std::string> labels, names;
+  for (const json& c : ex["studies"][0]["cases"]) {
+    labels.insert(c.value("label", c["id"].get<std::string>()));
+    names.insert(c["id"].get<std::string>());
+  }
+  int figures = 0, panels = 0;
+  for (const auto& e : fs::directory_iterator(dir / "figures")) {
+    if (e.path().extension() == ".svg") {
+      EXPECT_EQ(slurp(e.path()).find("no data"), std::string::npos) << e.path();
+      continue;
+    }
+    ++figures;
+    bool bars = false;
+    for (const auto& [panel, series] : panels_of(slurp(e.path()), bars)) {
+      ++panels;
+      for (const std::string& l : bars ? names : labels) EXPECT_TRUE(series.count(l)) << e.path().filename() << " " << panel << ": no " << l;
+    }
+  }
+  EXPECT_GE(figures, 3);
+  EXPECT_GE(panels, 12);
+
+  // headless Chromium: no console message, no failed load
+  const fs::path profile = dir / ".chromium-profile";
+  Proc c = run("timeout 120 /usr/bin/chromium --headless --no-sandbox --disable-gpu --disable-background-networking "
+               "--disable-component-update --disable-sync --no-first-run --user-data-dir=" +
+               profile.string() + " --enable-logging=stderr --v=0 --virtual-time-budget=5000 --dump-dom 'file://" +
+               fs::absolute(dir / "index.html").string() + "'");
+  ASSERT_EQ(c.rc, 0) << c.err;
+  EXPECT_NE(c.out.find("</html>"), std::string::npos);
+  std::regex console("CONSOLE[^\\n]*|Failed to load[^\\n]*|ERR_FILE_NOT_FOUND[^\\n]*");
+  for (auto it = std::sregex_iterator(c.err.begin(), c.err.end(), console); it != std::sregex_iterator(); ++it)
+    ADD_FAILURE() << "from the page: " << it->str();
+  fs::remove_all(dir);
+}
+
+INSTANTIATE_TEST_SUITE_P(Examples, ExampleReport, ::testing::Values("axis-angles", "six-lengths"));
+
+}  // namespace
