@@ -14,6 +14,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "reports/figures.h"
+#include "reports/quantities.h"
 #include "tests/reports/test_util.h"
 
 namespace fs = std::filesystem;
@@ -114,4 +116,31 @@ TEST_P(ExampleReport, PlotsEveryCaseWithoutEmptyPanelsOrPaperHeadings) {
 
 INSTANTIATE_TEST_SUITE_P(Examples, ExampleReport, ::testing::Values("axis-angles", "six-lengths"));
 
+}  // namespace
+
+
+namespace {
+// docs/report.md lists every panel kind; the quantity table gives units by name, by element
+// output and by suffix, in both the present and the "<element>.<output>" column names
+TEST(ReportDocs, PanelKindsAreDocumentedAndUnitsComeFromTheQuantityTable) {
+  const std::string doc = slurp(fs::path(TALUS_SOURCE_ROOT) / "docs/report.md");
+  for (const auto& k : talus::reports::panel_kinds()) {
+    EXPECT_NE(doc.find("| `" + k.name + "` |"), std::string::npos) << k.name;
+    for (const auto& key : k.keys) EXPECT_NE(doc.find(key), std::string::npos) << k.name << ": " << key;
+  }
+  using talus::reports::quantity;
+  EXPECT_EQ(short_name(quantity("x")), "x [m]");
+  EXPECT_EQ(short_name(quantity("ax")), "ax [m/s\u00b2]");
+  EXPECT_EQ(short_name(quantity("latitude_deg")), "latitude_deg [deg]");
+  EXPECT_EQ(short_name(quantity("ankle_rom.latitude_deg")), "ankle_rom.latitude_deg [deg]");
+  EXPECT_EQ(quantity("ankle_rom.latitude_deg").kind, "angle");
+  EXPECT_EQ(short_name(quantity("ankle_rom.moment_N_m")), "ankle_rom.moment_N_m [N\u00b7m]");
+  EXPECT_EQ(short_name(quantity("ankle_damper.power_W")), "ankle_damper.power_W [W]");
+  EXPECT_EQ(short_name(quantity("ankle_damper.work_J")), "ankle_damper.work_J [J]");
+  EXPECT_EQ(short_name(quantity("hip.speed_m_s")), "hip.speed_m_s [m/s]");
+  EXPECT_EQ(short_name(quantity("constraint_norm")), "constraint_norm");
+  EXPECT_EQ(short_name(quantity("something")), "something");
+  EXPECT_EQ(talus::reports::axis_of({"sigma_max_deg", "latitude_deg"}).name, "angle [deg]");
+  EXPECT_EQ(talus::reports::axis_of({"x", "energy"}).name, "x, energy");
+}
 }  // namespace

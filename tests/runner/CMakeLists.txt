@@ -5,3 +5,10 @@ target_compile_definitions(talus_runner_tests PRIVATE TALUS_TEST_SOURCE_DIR="${P
                            TALUS_BINARY="$<TARGET_FILE:talus>")
 add_dependencies(talus_runner_tests talus)
 gtest_discover_tests(talus_runner_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+
+# every shipped experiment file against experiments/experiment.schema.json (python3-jsonschema)
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME ExperimentSchema.EveryShippedExperimentValidates
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_schema.py ${PROJECT_SOURCE_DIR})
+endif()

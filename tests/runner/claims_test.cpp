@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
+#include <iterator>
 #include <set>
 
 #include "runner/claims.h"
@@ -249,4 +251,32 @@ TEST(Claims, MalformedClaimsAreRefusedWithTheirPlace) {
   EXPECT_NE(m.find("/0/test/case: expected a string, got nothing"), std::string::npos) << m;
 }
 
+}  // namespace
+
+namespace {
+// docs/claims.md lists every metric and test of the registries
+TEST(Claims, TheDocsListEveryMetricAndTest) {
+  std::ifstream in(std::string(TALUS_TEST_SOURCE_DIR) + "/docs/claims.md");
+  const std::string doc((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_FALSE(doc.empty());
+  for (const auto* reg : {&c::metrics(), &c::tests()})
+    for (const c::Entry& e : *reg) {
+      EXPECT_NE(doc.find("| `" + e.name + "` |"), std::string::npos) << e.name << " is not in docs/claims.md";
+      for (const std::string& k : e.keys) EXPECT_NE(doc.find(k), std::string::npos) << e.name << ": key " << k;
+    }
+}
+}  // namespace
+
+namespace {
+// experiments/experiment.schema.json offers exactly the registries' metrics and tests
+TEST(Claims, TheSchemaOffersExactlyTheRegistries) {
+  std::ifstream in(std::string(TALUS_TEST_SOURCE_DIR) + "/experiments/experiment.schema.json");
+  const json schema = json::parse(in);
+  for (const auto& [kind, reg] : {std::pair{"metric", &c::metrics()}, std::pair{"test", &c::tests()}}) {
+    std::set<std::string> want, got;
+    for (const c::Entry& e : *reg) want.insert(e.name);
+    for (const json& n : schema["$defs"][kind]["properties"][kind]["enum"]) got.insert(n.get<std::string>());
+    EXPECT_EQ(want, got) << kind;
+  }
+}
 }  // namespace
