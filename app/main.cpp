@@ -6,7 +6,7 @@
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
-#include "app/cli_context.h"
+#include "io/cli_context.h"
 #include "app/commands.h"
 #include "check/check.h"
 #include "io/errors.h"

@@ -1,6 +1,6 @@
 // Public interface of the regression checker (issue 6).
 #pragma once
-#include "app/cli_context.h"
+#include "io/cli_context.h"
 
 namespace talus::check {
 // adds `talus check RUN_DIR --baseline BASE_DIR [--update]`

@@ -6,7 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "app/cli_context.h"
+#include "io/cli_context.h"
 
 namespace talus::render {
 

@@ -1,4 +1,4 @@
-# owned by the report work (issue 5)
+# the report: SVG plots, figures, the HTML report (docs/report.md)
 set(TALUS_ROOT ${CMAKE_CURRENT_SOURCE_DIR}/..)
 file(GLOB TALUS_REPORTS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 file(GLOB TALUS_REPORT_TEMPLATES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/templates/*)

@@ -1,8 +1,8 @@
-// Public interface of the HTML report (issue 5).
+// Public interface of the HTML report (docs/report.md).
 #pragma once
 #include <filesystem>
 
-#include "app/cli_context.h"
+#include "io/cli_context.h"
 
 namespace talus::reports {
 // Writes index.html, figures/*.svg and figures/*.csv into run_dir from the saved results only.

@@ -8,76 +8,12 @@
 
 #include "io/errors.h"
 #include "io/io.h"
+#include "io/run_folder.h"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
 
 namespace talus::reports {
-
-int CsvTable::column(const std::string& name) const {
-  auto it = std::find(columns.begin(), columns.end(), name);
-  return it == columns.end() ? -1 : static_cast<int>(it - columns.begin());
-}
-
-CsvTable parse_csv(const std::string& text, const std::string& file_name) {
-  CsvTable t;
-  std::vector<std::string> row;
-  std::string cell;
-  bool quoted = false, cell_started = false;
-  int line = 1, row_line = 1;
-  auto end_row = [&] {
-    row.push_back(cell);
-    cell.clear();
-    cell_started = false;
-    if (row.size() == 1 && row[0].empty()) {  // blank line
-      row.clear();
-      return;
-    }
-    if (t.columns.empty()) {
-      t.columns = std::move(row);
-    } else {
-      if (row.size() != t.columns.size())
-        throw ConfigError(file_name + ":" + std::to_string(row_line) + ": expected " +
-                          std::to_string(t.columns.size()) + " cells, got " + std::to_string(row.size()));
-      t.rows.push_back(std::move(row));
-    }
-    row.clear();
-  };
-  for (std::size_t i = 0; i < text.size(); ++i) {
-    char c = text[i];
-    if (quoted) {
-      if (c == '"') {
-        if (i + 1 < text.size() && text[i + 1] == '"') {
-          cell += '"';
-          ++i;
-        } else {
-          quoted = false;
-        }
-      } else {
-        if (c == '\n') ++line;
-        cell += c;
-      }
-      continue;
-    }
-    if (c == '"' && !cell_started) {
-      quoted = cell_started = true;
-    } else if (c == ',') {
-      row.push_back(cell);
-      cell.clear();
-      cell_started = false;
-    } else if (c == '\n') {
-      end_row();
-      row_line = ++line;
-    } else if (c != '\r') {
-      cell += c;
-      cell_started = true;
-    }
-  }
-  if (quoted) throw ConfigError(file_name + ":" + std::to_string(row_line) + ": unterminated quoted cell");
-  if (!cell.empty() || !row.empty()) end_row();
-  if (t.columns.empty()) throw ConfigError(file_name + ":1: expected a header line, got an empty file");
-  return t;
-}
 
 bool Series::has(const std::string& name) const {
   return std::find(columns.begin(), columns.end(), name) != columns.end();
@@ -97,25 +33,14 @@ const CaseData* RunData::find(const std::string& study, const std::string& name)
 
 namespace {
 
-double parse_number(const std::string& s, const std::string& where) {
-  const char* b = s.c_str();
-  char* end = nullptr;
-  errno = 0;
-  double v = std::strtod(b, &end);
-  while (end && (*end == ' ' || *end == '\t')) ++end;
-  if (end == b || (end && *end != '\0'))
-    throw ConfigError(where + ": expected a number, got \"" + s + "\"");
-  return v;  // overflow gives ±inf, which plots as a gap
-}
-
-Series load_series(const fs::path& file, const std::string& shown) {
-  CsvTable t = parse_csv(io::read_file(file), shown);
+// a case's timeseries.csv through the run folder's one reader (io/run_folder.h)
+Series load_series(const fs::path& run_dir, const std::string& case_dir) {
+  const io::Table t = io::run_folder::read_timeseries(run_dir, case_dir);
   Series s;
   s.columns = t.columns;
   s.cols.assign(t.columns.size(), std::vector<double>(t.rows.size()));
   for (std::size_t i = 0; i < t.rows.size(); ++i)
-    for (std::size_t j = 0; j < t.columns.size(); ++j)
-      s.cols[j][i] = parse_number(t.rows[i][j], shown + ":" + std::to_string(i + 2) + ": column " + t.columns[j]);
+    for (std::size_t j = 0; j < t.columns.size() && j < t.rows[i].size(); ++j) s.cols[j][i] = t.rows[i][j];
   return s;
 }
 
@@ -212,30 +137,14 @@ RunData load_run(const fs::path& run_dir) {
     r.notes.push_back("findings.json is missing: the findings were not evaluated");
   }
 
-  if (fs::exists(run_dir / "cost.csv", ec)) {
-    std::string shown = (run_dir / "cost.csv").string();
-    CsvTable t = parse_csv(io::read_file(run_dir / "cost.csv"), shown);
-    int is = t.column("study"), ic = t.column("case"), ih = t.column("horizon_s"), ist = t.column("status");
-    if (is < 0 || ic < 0 || ih < 0)
-      throw ConfigError(shown + ":1: expected columns study,case,horizon_s, got \"" + [&] {
-        std::string h;
-        for (const auto& c : t.columns) h += (h.empty() ? "" : ",") + c;
-        return h;
-      }() + "\"");
-    for (std::size_t i = 0; i < t.rows.size(); ++i) {
-      const auto& row = t.rows[i];
+  if (fs::exists(run_dir / io::run_folder::kCost, ec)) {
+    for (const io::run_folder::CostRow& row : io::run_folder::read_cost_csv(run_dir / io::run_folder::kCost)) {
       CostRow c;
-      c.study = row[static_cast<std::size_t>(is)];
-      c.name = row[static_cast<std::size_t>(ic)];
-      c.status = ist >= 0 ? row[static_cast<std::size_t>(ist)] : "ok";
-      std::string where = shown + ":" + std::to_string(i + 2);
-      c.horizon_s = parse_number(row[static_cast<std::size_t>(ih)], where + ": column horizon_s");
-      for (std::size_t j = 0; j < t.columns.size(); ++j) {
-        const std::string& col = t.columns[j];
-        if (col == "study" || col == "case" || col == "horizon_s" || col == "status") continue;
-        if (row[j].empty()) continue;
-        c.values[col] = parse_number(row[j], where + ": column " + col);
-      }
+      c.study = row.study;
+      c.name = row.id;
+      c.status = row.status;
+      c.horizon_s = row.horizon_s;
+      c.values = row.counters;
       r.cost.push_back(std::move(c));
     }
     r.has_cost = true;
@@ -262,8 +171,8 @@ RunData load_run(const fs::path& run_dir) {
       }
     }
     if (c.status == "ok") {
-      if (fs::exists(cdir / "timeseries.csv", ec)) {
-        c.ts = load_series(cdir / "timeseries.csv", (cdir / "timeseries.csv").string());
+      if (fs::exists(cdir / io::run_folder::kTimeseries, ec)) {
+        c.ts = load_series(run_dir, c.dir);
       } else {
         c.ts_error = "timeseries.csv is missing";
         r.notes.push_back(c.id() + ": timeseries.csv is missing");

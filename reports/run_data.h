@@ -11,15 +11,6 @@
 
 namespace talus::reports {
 
-// a CSV table with a header line; cells kept as text, numbers parsed on demand
-struct CsvTable {
-  std::vector<std::string> columns;
-  std::vector<std::vector<std::string>> rows;
-  int column(const std::string& name) const;  // index or -1
-};
-// strict reader: every row must have as many cells as the header; throws ConfigError naming file:line
-CsvTable parse_csv(const std::string& text, const std::string& file_name);
-
 // a numeric time-series table (timeseries.csv)
 struct Series {
   std::vector<std::string> columns;

@@ -14,67 +14,13 @@ using Pointer = json::json_pointer;
 // ---------------------------------------------------------------------------------------------
 // data
 
-std::vector<CostRow> parse_cost_csv(const std::string& text, const std::string& file_name) {
-  std::vector<std::vector<std::string>> lines;
-  size_t pos = 0;
-  while (pos < text.size()) {
-    size_t end = text.find('\n', pos);
-    if (end == std::string::npos) end = text.size();
-    std::string line = text.substr(pos, end - pos);
-    pos = end + 1;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.empty()) continue;
-    std::vector<std::string> f;
-    size_t a = 0;
-    for (size_t b; (b = line.find(',', a)) != std::string::npos; a = b + 1) f.push_back(line.substr(a, b - a));
-    f.push_back(line.substr(a));
-    lines.push_back(std::move(f));
-  }
-  std::vector<CostRow> rows;
-  if (lines.empty()) return rows;
-  const auto& head = lines[0];
-  auto col = [&](const std::string& n) {
-    auto it = std::find(head.begin(), head.end(), n);
-    return it == head.end() ? -1 : static_cast<int>(it - head.begin());
-  };
-  const int is = col("study"), ic = col("case"), ih = col("horizon_s"), ist = col("status");
-  if (is < 0 || ic < 0 || ih < 0 || ist < 0)
-    throw ConfigError(file_name + ":1: expected the columns study,case,horizon_s,...,status");
-  for (size_t k = 1; k < lines.size(); ++k) {
-    const auto& f = lines[k];
-    if (f.size() != head.size())
-      throw ConfigError(file_name + ":" + std::to_string(k + 1) + ": expected " + std::to_string(head.size()) +
-                        " cells, got " + std::to_string(f.size()));
-    CostRow r;
-    r.study = f[static_cast<size_t>(is)];
-    r.id = f[static_cast<size_t>(ic)];
-    r.status = f[static_cast<size_t>(ist)];
-    for (size_t j = 0; j < f.size(); ++j) {
-      if (static_cast<int>(j) == is || static_cast<int>(j) == ic || static_cast<int>(j) == ist || f[j].empty()) continue;
-      size_t used = 0;
-      double v = 0.0;
-      try {
-        v = std::stod(f[j], &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      if (used != f[j].size())
-        throw ConfigError(file_name + ":" + std::to_string(k + 1) + ": column " + head[j] + ": expected a number, got \"" + f[j] + "\"");
-      if (static_cast<int>(j) == ih) r.horizon_s = v;
-      else r.counters[head[j]] = v;
-    }
-    rows.push_back(std::move(r));
-  }
-  return rows;
-}
-
 const io::Table* RunFolderData::series(const std::string& case_id) {
   auto it = tables_.find(case_id);
   if (it == tables_.end()) {
-    const fs::path p = dir_ / case_id / "timeseries.csv";
+    const fs::path p = dir_ / case_id / io::run_folder::kTimeseries;
     std::optional<io::Table> t;
     std::error_code ec;
-    if (case_id.find("..") == std::string::npos && fs::is_regular_file(p, ec)) t = io::read_csv(p);
+    if (case_id.find("..") == std::string::npos && fs::is_regular_file(p, ec)) t = io::run_folder::read_timeseries(dir_, case_id);
     it = tables_.emplace(case_id, std::move(t)).first;
   }
   return it->second ? &*it->second : nullptr;
@@ -82,9 +28,9 @@ const io::Table* RunFolderData::series(const std::string& case_id) {
 
 const std::vector<CostRow>* RunFolderData::cost() {
   if (!cost_) {
-    const fs::path p = dir_ / "cost.csv";
+    const fs::path p = dir_ / io::run_folder::kCost;
     std::error_code ec;
-    if (fs::is_regular_file(p, ec)) cost_ = std::optional<std::vector<CostRow>>(parse_cost_csv(io::read_file(p), p.string()));
+    if (fs::is_regular_file(p, ec)) cost_ = std::optional<std::vector<CostRow>>(io::run_folder::read_cost_csv(p));
     else cost_ = std::optional<std::vector<CostRow>>();
   }
   return *cost_ ? &**cost_ : nullptr;
@@ -590,8 +536,8 @@ json evaluate(const json& claims, Data& data) {
 json evaluate_run(const fs::path& run_dir) {
   json claims = json::array();
   std::error_code ec;
-  if (fs::is_regular_file(run_dir / "experiment.json", ec)) {
-    const json ex = io::JsonDoc::load(run_dir / "experiment.json").root();
+  if (fs::is_regular_file(run_dir / io::run_folder::kExperiment, ec)) {
+    const json ex = io::JsonDoc::load(run_dir / io::run_folder::kExperiment).root();
     if (ex.is_object() && ex.contains("claims")) claims = ex["claims"];
   }
   RunFolderData data(run_dir);

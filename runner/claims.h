@@ -16,17 +16,13 @@
 #include <nlohmann/json.hpp>
 
 #include "io/io.h"
+#include "io/run_folder.h"
 
 namespace talus::runner::claims {
 
 using json = nlohmann::json;
 
-// one row of cost.csv
-struct CostRow {
-  std::string study, id, status;
-  double horizon_s = 0.0;
-  std::map<std::string, double> counters;  // nfe, nfe_ls, nsteps, ...
-};
+using CostRow = io::run_folder::CostRow;  // one row of cost.csv
 
 // where a claim's data come from; nullptr means absent
 class Data {
@@ -50,9 +46,6 @@ class RunFolderData : public Data {
   std::map<std::string, std::optional<io::Table>> tables_;
   std::optional<std::optional<std::vector<CostRow>>> cost_;
 };
-
-// cost.csv's text as rows; ConfigError naming the file and line when malformed
-std::vector<CostRow> parse_cost_csv(const std::string& text, const std::string& file_name);
 
 // thrown while evaluating when data a claim needs are absent
 struct Absent {

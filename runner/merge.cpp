@@ -4,6 +4,7 @@
 #include <map>
 
 #include "io/io.h"
+#include "io/run_folder.h"
 #include "runner/claims.h"
 
 namespace talus::runner {
@@ -63,7 +64,7 @@ RunSummary merge_runs(const std::vector<fs::path>& shards, const fs::path& dir) 
   manifest["cost"] = cost;
   manifest["shard"] = {{"merged_from", shards.size()}};
   manifest["numerics_wall_s"] = sum.numerics_wall_s;
-  if (!cost.empty()) io::write_file(dir / "cost.csv", cost_csv(json(cost)));
+  if (!cost.empty()) io::write_file(dir / io::run_folder::kCost, io::run_folder::cost_csv(json(cost)));
   io::write_file(dir / "run.log", log);
   io::write_file(dir / "manifest.json", manifest.dump(2) + "\n");
   io::write_file(dir / "findings.json", claims::evaluate_run(dir).dump(2) + "\n");

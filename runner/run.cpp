@@ -13,6 +13,7 @@
 #include <sundials/sundials_config.h>
 
 #include "io/errors.h"
+#include "io/run_folder.h"
 #include "runner/claims.h"
 #include "runner/simulate.h"
 
@@ -43,11 +44,6 @@ void parallel_for(size_t n, int jobs, F fn) {
   for (auto& t : pool) t.join();
 }
 
-std::string num(double v) {
-  char buf[32];
-  auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, 10);
-  return std::string(buf, r.ptr);
-}
 
 json case_entry(const CaseSpec& c, const CaseResult& r, size_t index) {
   json e = {{"index", index}, {"study", c.study}, {"case", c.id}, {"label", c.label}, {"dir", c.dir()},
@@ -117,24 +113,6 @@ class ProgressPrinter {
 };
 
 }  // namespace
-
-std::string cost_csv(const json& cost) {
-  std::string out = "study,case,horizon_s,nfe,nfe_ls,nsteps,nje,netf,nni,nncf,wall_s,status\n";
-  for (const auto& e : cost) {
-    const json& k = e["counters"];
-    out += e["study"].get<std::string>() + "," + e["case"].get<std::string>() + "," + num(e["horizon_s"].get<double>());
-    for (const char* f : {"nfe", "nfe_ls", "nsteps", "nje", "netf", "nni", "nncf"}) {
-      out += ',';
-      out += std::to_string(k[f].get<long>());
-    }
-    out += ',';
-    out += num(e["wall_s"].get<double>());
-    out += ',';
-    out += e["status"].get<std::string>();
-    out += '\n';
-  }
-  return out;
-}
 
 std::vector<const CaseSpec*> select_cases(const Experiment& ex, const RunOptions& opt) {
   std::vector<const CaseSpec*> out;
@@ -211,7 +189,7 @@ RunSummary run_experiment(const Experiment& ex, const std::filesystem::path& dir
     if (!r.ok) e["error"] = r.error;
     jcost.push_back(e);
   }
-  if (opt.cost) io::write_file(dir / "cost.csv", cost_csv(jcost));
+  if (opt.cost) io::write_file(dir / io::run_folder::kCost, io::run_folder::cost_csv(jcost));
 
   json manifest = {
       {"program", {{"name", "talus"}, {"version", TALUS_VERSION}}},

@@ -26,9 +26,6 @@ struct RunSummary {
 // findings.json and manifest.json (without its file list)
 RunSummary run_experiment(const Experiment& ex, const std::filesystem::path& dir, const RunOptions& opt);
 
-// cost.csv from the manifest's "cost" entries
-std::string cost_csv(const nlohmann::json& cost);
-
 // the cases selected by the options, in experiment order
 std::vector<const CaseSpec*> select_cases(const Experiment& ex, const RunOptions& opt);
 

@@ -1,4 +1,4 @@
-# tests of the report (issue 5)
+# tests of the report (docs/report.md)
 set(TALUS_ROOT ${CMAKE_CURRENT_SOURCE_DIR}/../..)
 find_package(PNG REQUIRED)
 find_package(EXPAT REQUIRED)

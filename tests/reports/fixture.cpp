@@ -21,7 +21,7 @@ namespace talus::reports::testing {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-const double kP[3] = {0.0544, 0.0, 0.1080};     // talocrural centre (SPEC §2)
+const double kP[3] = {0.0544, 0.0, 0.1080};     // talocrural centre (experiments/models/foot_leg.json)
 const double kRel[3] = {0.0363, 0.0, -0.0518};  // main foot's centre of mass from P at t = 0
 
 struct CaseDef {

@@ -1,4 +1,4 @@
-// A small but realistic run folder for the report tests (docs/LAYOUT.md): the ten cases of SPEC §6
+// A small but realistic run folder for the report tests (docs/LAYOUT.md): the ten cases of experiments/paper.json
 // with synthetic time series (a damped swing of the foot about the ankle, a mediolateral drift whose
 // sign and size depend on the joint model and the link length), model.json, manifest.json,
 // cost.csv, findings.json and, optionally, rendered frames and a video.

@@ -1,5 +1,5 @@
 // The paper's model as built from experiments/paper.json: assembled initial configuration,
-// degrees of freedom, SPEC §2's axes, and the free-motion invariants over 5 s at 1e-10:
+// degrees of freedom, the axes of docs/equations.md, and the free-motion invariants over 5 s at 1e-10:
 // mechanical energy, constraint violation and Euler-parameter norm.
 #include <cmath>
 
