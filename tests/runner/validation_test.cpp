@@ -116,6 +116,21 @@ TEST_F(Validation, BadOverrideNamesTheCase) {
   expect_rejected({"exp.json:", "/studies/0/cases/0", "override \"joints/heel/type\""});
 }
 
+TEST_F(Validation, MalformedClaimNamesItsPlace) {
+  experiment_["claims"][1]["test"] = {{"test", ">"}, {"a", {{"metric", "average"}, {"case", "free-motion/classical"}, {"column", "y"}}}, {"b", 0}};
+  experiment_["claims"][2]["numbers"]["x"] = {{"metric", "first_time"}, {"case", "free-motion/classical"}, {"when", {{"column", "y"}, {"op", "=="}, {"value", 0}}}};
+  expect_rejected({"exp.json:", "/claims/1/test/a/metric: expected a metric (range, ", "got \"average\"",
+                   "/claims/2/numbers/x/when/op: expected one of"});
+}
+
+TEST_F(Validation, MalformedFigureNamesItsPlace) {
+  experiment_["figures"][0]["panels"][1]["kind"] = "pie";
+  experiment_["figures"][2]["panels"][0]["series"][0]["colour"] = "red";
+  experiment_["figures"][3]["id"] = experiment_["figures"][0]["id"];
+  expect_rejected({"exp.json:", "/figures/0/panels/1/kind: expected one of line, trajectory, phase, bars, joint_geometry, got \"pie\"",
+                   "/figures/2/panels/0/series/0/colour: expected one of case, cases, label", "/figures/3/id: expected a figure id not used before"});
+}
+
 TEST_F(Validation, EveryErrorIsReportedInOnePass) {
   model_["bodies"][0]["mass_kg"] = -1;
   model_["bodies"][2]["inertia_kg_m2"] = "big";
