@@ -27,6 +27,9 @@ const fs::path& paper_run() {
     EXPECT_EQ(r.rc, 0) << r.output;
     return d;
   }();
+  static const struct Cleanup {
+    ~Cleanup() { std::error_code ec; fs::remove_all(dir, ec); }
+  } cleanup;
   return dir;
 }
 
