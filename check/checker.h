@@ -22,8 +22,8 @@ namespace talus::check {
 
 // --- settings (defaults, or a check file) -------------------------------------------------
 // Column classes of timeseries.csv: positions (x,y,z), velocities (vx,vy,vz), accelerations
-// (ax,ay,az), angles (*_deg), energy (energy,kinetic,potential,stored,damper_work,energy_balance),
-// diagnostics (constraint_norm, euler_norm_dev), moments (m_mr, m_d), other (anything else).
+// (ax,ay,az), angles (*_deg), energy (energy,kinetic,potential,energy_balance, *_J, *_W),
+// diagnostics (constraint_norm, euler_norm_dev), moments (*_N_m), other (anything else).
 std::string column_class(const std::string& column);
 
 struct TolOverride {

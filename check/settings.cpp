@@ -121,10 +121,11 @@ std::string column_class(const std::string& c) {
   if (c == "vx" || c == "vy" || c == "vz") return "velocities";
   if (c == "ax" || c == "ay" || c == "az") return "accelerations";
   if (c.size() > 4 && c.compare(c.size() - 4, 4, "_deg") == 0) return "angles";
-  if (c == "energy" || c == "kinetic" || c == "potential" || c == "stored" || c == "damper_work" || c == "energy_balance")
+  auto ends = [&](const char* u) { const std::string s(u); return c.size() > s.size() && c.compare(c.size() - s.size(), s.size(), s) == 0; };
+  if (c == "energy" || c == "kinetic" || c == "potential" || c == "energy_balance" || ends("_J") || ends("_W"))
     return "energy";
   if (c == "constraint_norm" || c == "euler_norm_dev") return "diagnostics";
-  if (c == "m_mr" || c == "m_d") return "moments";
+  if (ends("_N_m")) return "moments";
   return "other";
 }
 

@@ -20,6 +20,11 @@ void make_state(int nb, const double* q, const double* v, double t, State& s) {
   }
 }
 
+void rotation_motion(const State& s, int k, const Vec3& axis, const Vec3& point, Eigen::Ref<Eigen::VectorXd> v) {
+  v.segment<3>(col_r(k)) = axis.cross(s[k].r - point);
+  v.segment<3>(col_w(k)) = axis;
+}
+
 Vec3 local_point(const Body& b, const Vec3& P) { return rotation_from_euler(b.p0).transpose() * (P - b.r0); }
 Vec3 local_vector(const Body& b, const Vec3& a) { return rotation_from_euler(b.p0).transpose() * a; }
 

@@ -5,6 +5,7 @@
 #pragma once
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include <Eigen/Dense>
 
@@ -24,8 +25,32 @@ class Constraint {
   // γ = -Ḋ v (rows)
   virtual void gamma(const State& s, Eigen::Ref<Eigen::VectorXd> out) const = 0;
 
+  // what the joint tells the rest of talus about itself ---------------------------------------
+  // the bodies it joins (indices)
+  virtual std::vector<int> bodies() const = 0;
+  // body-fixed points and axes, for drawing and poses (poses.csv columns <joint>.<name>.x..z)
+  struct Attachment {
+    std::string name;  // "Pj", "Pi", "sj", "si"
+    int body;          // the body carrying it
+    Vec3 local;        // in that body's coordinates
+    bool axis;         // true: a unit vector, false: a point
+  };
+  virtual std::vector<Attachment> attachments() const { return {}; }
+  // the relative motions the joint allows at an assembled state: each column is a velocity vector
+  // (nv) in which every body but the joint's moving one is at rest (Pinocchio's motion subspace,
+  // stated from the joint's geometry and independent of Φ); its columns number the joint's degrees
+  // of freedom. tests/core checks D times them is zero and that they span the null space of D.
+  virtual Eigen::MatrixXd allowed_motions(const State& s, int nv) const = 0;
+  // named outputs with their unit in the name's suffix (time-series columns <joint>.<output>)
+  virtual std::vector<std::string> output_names() const { return {}; }
+  virtual void outputs(const State&, double*) const {}
+
   std::string name;
 };
+
+// the velocity of body k (block of a velocity vector of size 6 nb) when it rotates with unit rate
+// about the global axis `axis` through the global point `point`: ṙ = axis × (r - point), ω = axis
+void rotation_motion(const State& s, int k, const Vec3& axis, const Vec3& point, Eigen::Ref<Eigen::VectorXd> v);
 
 // column offsets of body k in D: ṙ_k at 6k, ω_k at 6k+3
 inline int col_r(int k) { return 6 * k; }

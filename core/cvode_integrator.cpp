@@ -44,7 +44,7 @@ struct CvodeIntegrator::Impl {
 };
 
 CvodeIntegrator::CvodeIntegrator(System& system, const SolverSettings& st)
-    : impl_(std::make_unique<Impl>()), sys_(system), n_(system.nq() + system.nv() + 1) {
+    : impl_(std::make_unique<Impl>()), sys_(system), n_(system.nq() + system.nv() + system.nw()) {
   Impl& m = *impl_;
   check(SUNContext_Create(nullptr, &m.ctx), "SUNContext_Create");
   m.y = check_ptr(N_VNew_Serial(n_, m.ctx), "N_VNew_Serial");
@@ -53,7 +53,7 @@ CvodeIntegrator::CvodeIntegrator(System& system, const SolverSettings& st)
   double* y = N_VGetArrayPointer(m.y);
   for (int i = 0; i < sys_.nq(); ++i) y[i] = q(i);
   for (int i = 0; i < sys_.nv(); ++i) y[sys_.nq() + i] = v(i);
-  y[n_ - 1] = 0.0;
+  for (int i = sys_.nq() + sys_.nv(); i < n_; ++i) y[i] = 0.0;
   m.mem = check_ptr(CVodeCreate(CV_BDF, m.ctx), "CVodeCreate");
   check(CVodeInit(m.mem, rhs_callback, 0.0, m.y), "CVodeInit");
   check(CVodeSetUserData(m.mem, this), "CVodeSetUserData");
@@ -78,7 +78,7 @@ int CvodeIntegrator::rhs(double t, const double* y, double* ydot) {
   }
   sys_.coordinate_rates(y, y + nq, ydot);
   for (int i = 0; i < nv; ++i) ydot[nq + i] = vdot_(i);
-  ydot[nq + nv] = sys_.dissipated_power(state_);
+  sys_.dissipated_powers(state_, ydot + nq + nv);
   return 0;
 }
 

@@ -49,7 +49,7 @@ class CvodeIntegrator {
   void advance_to(double t_out);
   double t() const { return t_; }
   int size() const { return n_; }
-  const double* y() const;  // (nq + nv + 1)
+  const double* y() const;  // (nq + nv + nw): q, v, the work of each dissipative element
   SolverCounters counters() const;
 
   // the right-hand side, also used to evaluate accelerations at output instants; returns 0 or 1

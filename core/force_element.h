@@ -1,8 +1,12 @@
 // A force element adds applied forces and moments into the force vector g of Eq. (1):
 // body k's block is (f_k, n_k) at rows 6k..6k+5, global coordinates. Force elements only add.
+// Each states its law, its stored energy, its dissipated power and its named outputs; a disabled
+// element (enabled = false) applies, stores and dissipates nothing but still reports its outputs
+// (a disabled cone still measures its angles), so every case of a model has the same columns.
 #pragma once
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include <Eigen/Dense>
 
@@ -19,8 +23,17 @@ class ForceElement {
   virtual double potential_energy(const State&) const { return 0.0; }
   // power of a dissipative element (≤ 0), W; the system integrates it into the dissipated work
   virtual double dissipated_power(const State&) const { return 0.0; }
+  // true when dissipated_power may be non-zero: the integrator then keeps its work as a state
+  virtual bool dissipative() const { return false; }
+  // the bodies it acts on (indices)
+  virtual std::vector<int> bodies() const = 0;
+  // named outputs, each with its unit as the name's suffix (time-series columns <element>.<output>);
+  // `work` is the element's dissipated work so far (J, ≤ 0; 0 for a non-dissipative element)
+  virtual std::vector<std::string> output_names() const { return {}; }
+  virtual void outputs(const State&, double /*work*/, double* /*out*/) const {}
 
   std::string name;
+  bool enabled = true;
 };
 
 }  // namespace talus::core

@@ -12,4 +12,12 @@ double Gravity::potential_energy(const State& s) const {
   return v;
 }
 
+std::vector<int> Gravity::bodies() const {
+  std::vector<int> b(m_.size());
+  for (size_t k = 0; k < b.size(); ++k) b[k] = static_cast<int>(k);
+  return b;
+}
+
+void Gravity::outputs(const State& s, double, double* out) const { out[0] = enabled ? potential_energy(s) : 0.0; }
+
 }  // namespace talus::core

@@ -12,6 +12,9 @@ class Gravity final : public ForceElement {
   std::string_view type() const override { return "gravity"; }
   void add_forces(const State& s, Eigen::Ref<Eigen::VectorXd> g) const override;
   double potential_energy(const State& s) const override;
+  std::vector<int> bodies() const override;
+  std::vector<std::string> output_names() const override { return {"potential_J"}; }
+  void outputs(const State& s, double work, double* out) const override;
 
  private:
   Vec3 g_;

@@ -38,4 +38,10 @@ void GroundFixed::gamma(const State& s, Eigen::Ref<Eigen::VectorXd> out) const {
   }
 }
 
+std::vector<int> GroundFixed::bodies() const { return {k_}; }
+
+std::vector<Constraint::Attachment> GroundFixed::attachments() const { return {}; }
+
+Eigen::MatrixXd GroundFixed::allowed_motions(const State&, int nv) const { return Eigen::MatrixXd::Zero(nv, 0); }
+
 }  // namespace talus::core

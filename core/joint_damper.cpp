@@ -15,4 +15,10 @@ double JointDamper::dissipated_power(const State& s) const {
   return -c_ * w_rel.squaredNorm();
 }
 
+void JointDamper::outputs(const State& s, double work, double* out) const {
+  out[0] = enabled ? moment(s).norm() : 0.0;
+  out[1] = enabled ? dissipated_power(s) : 0.0;
+  out[2] = work;
+}
+
 }  // namespace talus::core

@@ -11,6 +11,10 @@ class JointDamper final : public ForceElement {
   std::string_view type() const override { return "joint_damper"; }
   void add_forces(const State& s, Eigen::Ref<Eigen::VectorXd> g) const override;
   double dissipated_power(const State& s) const override;
+  bool dissipative() const override { return true; }
+  std::vector<int> bodies() const override { return {mov_, ref_}; }
+  std::vector<std::string> output_names() const override { return {"moment_N_m", "power_W", "work_J"}; }
+  void outputs(const State& s, double work, double* out) const override;
   Vec3 moment(const State& s) const;  // m^d on the moving body
 
  private:

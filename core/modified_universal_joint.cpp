@@ -54,4 +54,18 @@ void ModifiedUniversalJoint::gamma(const State& s, Eigen::Ref<Eigen::VectorXd> o
   out(3) = -d.dot(bj.w.cross(sj.ad)) - 2.0 * dd.dot(sj.ad) + sj.a.dot(gd);          // row 4 (fixed)
 }
 
+std::vector<int> ModifiedUniversalJoint::bodies() const { return {g_.i, g_.j}; }
+
+std::vector<Constraint::Attachment> ModifiedUniversalJoint::attachments() const { return universal_attachments(g_); }
+
+Eigen::MatrixXd ModifiedUniversalJoint::allowed_motions(const State& s, int nv) const {
+  if (classical_) return classical_->allowed_motions(s, nv);
+  // body j at rest: the link and body i turn together about s_j through P_j, and body i turns
+  // about s_i through P_i (the link's other end)
+  Eigen::MatrixXd m = Eigen::MatrixXd::Zero(nv, 2);
+  rotation_motion(s, g_.i, s[g_.j].A * g_.sj, s[g_.j].point(g_.sPj), m.col(0));
+  rotation_motion(s, g_.i, s[g_.i].A * g_.si, s[g_.i].point(g_.sPi), m.col(1));
+  return m;
+}
+
 }  // namespace talus::core

@@ -27,6 +27,9 @@ class ModifiedUniversalJoint final : public Constraint {
   void phi(const State& s, Eigen::Ref<Eigen::VectorXd> out) const override;
   void jacobian(const State& s, Eigen::Ref<Eigen::MatrixXd> out) const override;
   void gamma(const State& s, Eigen::Ref<Eigen::VectorXd> out) const override;
+  std::vector<int> bodies() const override;
+  std::vector<Attachment> attachments() const override;
+  Eigen::MatrixXd allowed_motions(const State& s, int nv) const override;
   const UniversalGeometry& geometry() const { return g_; }
   double link_length() const { return l_; }
   bool uses_classical() const { return classical_.has_value(); }

@@ -34,4 +34,17 @@ void RevoluteJoint::gamma(const State& s, Eigen::Ref<Eigen::VectorXd> out) const
   out(4) = dot_gamma(bi, si, bj, wj);
 }
 
+std::vector<int> RevoluteJoint::bodies() const { return {i_, j_}; }
+
+std::vector<Constraint::Attachment> RevoluteJoint::attachments() const {
+  return {{"Pj", j_, sPj_, false}, {"Pi", i_, sPi_, false}, {"sj", j_, uj_.cross(wj_), true}, {"si", i_, si_, true}};
+}
+
+Eigen::MatrixXd RevoluteJoint::allowed_motions(const State& s, int nv) const {
+  // body i turns about its axis through P (body j at rest)
+  Eigen::MatrixXd m = Eigen::MatrixXd::Zero(nv, 1);
+  rotation_motion(s, i_, s[i_].A * si_, s[j_].point(sPj_), m.col(0));
+  return m;
+}
+
 }  // namespace talus::core

@@ -13,6 +13,9 @@ class RevoluteJoint final : public Constraint {
   void phi(const State& s, Eigen::Ref<Eigen::VectorXd> out) const override;
   void jacobian(const State& s, Eigen::Ref<Eigen::MatrixXd> out) const override;
   void gamma(const State& s, Eigen::Ref<Eigen::VectorXd> out) const override;
+  std::vector<int> bodies() const override;
+  std::vector<Attachment> attachments() const override;
+  Eigen::MatrixXd allowed_motions(const State& s, int nv) const override;
 
  private:
   int i_, j_;

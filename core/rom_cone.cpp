@@ -10,7 +10,8 @@ namespace talus::core {
 RomCone::RomCone(int moving, int reference, const Vec3& u_xi, const Vec3& u_eta, const Vec3& u_r,
                  std::vector<ConeKnot> knots, double delta_sigma, double max_moment, bool active)
     : mov_(moving), ref_(reference), u_xi_(u_xi), u_eta_(u_eta), u_zeta_(u_xi.cross(u_eta)), u_r_(u_r),
-      knots_(std::move(knots)), dsigma_(delta_sigma), mp_(max_moment), active_(active) {
+      knots_(std::move(knots)), dsigma_(delta_sigma), mp_(max_moment) {
+  enabled = active;
   if (knots_.empty()) throw std::invalid_argument("rom_cone needs at least one knot");
   std::sort(knots_.begin(), knots_.end(), [](const ConeKnot& a, const ConeKnot& b) { return a.longitude < b.longitude; });
 }
@@ -78,7 +79,7 @@ ConeAngles RomCone::angles(const State& s) const {
 }
 
 Vec3 RomCone::moment(const State& s) const {
-  if (!active_) return Vec3::Zero();
+  if (!enabled) return Vec3::Zero();
   const ConeAngles c = angles(s);
   const double f = magnitude(c.kappa);
   if (f == 0.0) return Vec3::Zero();
@@ -88,15 +89,26 @@ Vec3 RomCone::moment(const State& s) const {
 }
 
 void RomCone::add_forces(const State& s, Eigen::Ref<Eigen::VectorXd> g) const {
-  if (!active_) return;
+  if (!enabled) return;
   const Vec3 m = moment(s);
   g.segment<3>(6 * mov_ + 3) += m;
   g.segment<3>(6 * ref_ + 3) -= m;
 }
 
 double RomCone::potential_energy(const State& s) const {
-  if (!active_) return 0.0;
+  if (!enabled) return 0.0;
   return stored_energy(angles(s).kappa);
+}
+
+void RomCone::outputs(const State& s, double, double* out) const {
+  constexpr double deg = 180.0 / std::numbers::pi;
+  const ConeAngles c = angles(s);
+  out[0] = c.sigma * deg;
+  out[1] = c.psi * deg;
+  out[2] = c.sigma_max * deg;
+  out[3] = c.kappa * deg;
+  out[4] = moment(s).norm();
+  out[5] = enabled ? stored_energy(c.kappa) : 0.0;
 }
 
 }  // namespace talus::core

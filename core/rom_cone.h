@@ -32,20 +32,25 @@ class RomCone final : public ForceElement {
   std::string_view type() const override { return "rom_cone"; }
   void add_forces(const State& s, Eigen::Ref<Eigen::VectorXd> g) const override;
   double potential_energy(const State& s) const override;
+  std::vector<int> bodies() const override { return {mov_, ref_}; }
+  // ψ, σ, σ_max, κ (also when disabled), |m^mr| and U
+  std::vector<std::string> output_names() const override {
+    return {"latitude_deg", "longitude_deg", "sigma_max_deg", "kappa_deg", "moment_N_m", "stored_J"};
+  }
+  void outputs(const State& s, double work, double* out) const override;
 
   ConeAngles angles(const State& s) const;
   double sigma_max(double psi) const;       // periodic piecewise-linear interpolation
   double magnitude(double kappa) const;     // |m^mr|(κ)
   double stored_energy(double kappa) const; // U(κ)
   Vec3 moment(const State& s) const;        // m^mr on the moving body
-  bool active() const { return active_; }
+  bool active() const { return enabled; }
 
  private:
   int mov_, ref_;
   Vec3 u_xi_, u_eta_, u_zeta_, u_r_;
   std::vector<ConeKnot> knots_;  // sorted by longitude
-  double dsigma_, mp_;
-  bool active_;  // an inactive cone still measures ψ and σ but applies nothing
+  double dsigma_, mp_;  // an inactive cone (enabled = false) still measures ψ and σ but applies nothing
 };
 
 }  // namespace talus::core

@@ -17,4 +17,18 @@ void SphericalJoint::gamma(const State& s, Eigen::Ref<Eigen::VectorXd> out) cons
   out = point_gamma(s[i_], MovingVector(s[i_], sPi_), s[j_], MovingVector(s[j_], sPj_));
 }
 
+std::vector<int> SphericalJoint::bodies() const { return {i_, j_}; }
+
+std::vector<Constraint::Attachment> SphericalJoint::attachments() const {
+  return {{"Pj", j_, sPj_, false}, {"Pi", i_, sPi_, false}};
+}
+
+Eigen::MatrixXd SphericalJoint::allowed_motions(const State& s, int nv) const {
+  // body i turns freely about P (body j at rest): three rotations
+  Eigen::MatrixXd m = Eigen::MatrixXd::Zero(nv, 3);
+  const Vec3 P = s[j_].point(sPj_);
+  for (int a = 0; a < 3; ++a) rotation_motion(s, i_, Vec3::Unit(a), P, m.col(a));
+  return m;
+}
+
 }  // namespace talus::core

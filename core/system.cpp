@@ -15,7 +15,24 @@ void System::add_constraint(std::unique_ptr<Constraint> c) {
   constraints_.push_back(std::move(c));
 }
 
-void System::add_force(std::unique_ptr<ForceElement> f) { forces_.push_back(std::move(f)); }
+void System::add_force(std::unique_ptr<ForceElement> f) {
+  if (f->dissipative()) work_slot_.push_back(forces_.size());
+  forces_.push_back(std::move(f));
+}
+
+int System::work_slot(size_t f) const {
+  for (size_t k = 0; k < work_slot_.size(); ++k)
+    if (work_slot_[k] == f) return static_cast<int>(k);
+  return -1;
+}
+
+void System::dissipated_powers(const State& s, double* out) const {
+  out[0] = 0.0;
+  for (size_t k = 0; k < work_slot_.size(); ++k) {
+    const ForceElement& f = *forces_[work_slot_[k]];
+    out[k] = f.enabled ? f.dissipated_power(s) : 0.0;
+  }
+}
 
 void System::initial_coordinates(Eigen::VectorXd& q, Eigen::VectorXd& v) const {
   q.resize(nq());
@@ -26,6 +43,16 @@ void System::initial_coordinates(Eigen::VectorXd& q, Eigen::VectorXd& v) const {
     q.segment<4>(7 * k + 3) = b.p0 / b.p0.norm();
     v.segment<3>(6 * k) = b.v0;
     v.segment<3>(6 * k + 3) = b.w0;
+  }
+}
+
+void System::set_initial_coordinates(const Eigen::VectorXd& q, const Eigen::VectorXd& v) {
+  for (int k = 0; k < nb(); ++k) {
+    Body& b = bodies_[static_cast<size_t>(k)];
+    b.r0 = q.segment<3>(7 * k);
+    b.p0 = q.segment<4>(7 * k + 3);
+    b.v0 = v.segment<3>(6 * k);
+    b.w0 = v.segment<3>(6 * k + 3);
   }
 }
 
@@ -43,7 +70,8 @@ void System::assemble(const State& s, Eigen::VectorXd& phi, Eigen::MatrixXd& D, 
 
 void System::applied_forces(const State& s, Eigen::VectorXd& g) const {
   g.setZero(nv());
-  for (const auto& f : forces_) f->add_forces(s, g);
+  for (const auto& f : forces_)
+    if (f->enabled) f->add_forces(s, g);
   for (int k = 0; k < nb(); ++k) {
     // gyroscopic term -ω̃ J ω with J = A J' Aᵀ
     const BodyState& b = s[k];
@@ -123,13 +151,15 @@ double System::kinetic_energy(const State& s) const {
 
 double System::potential_energy(const State& s) const {
   double u = 0.0;
-  for (const auto& f : forces_) u += f->potential_energy(s);
+  for (const auto& f : forces_)
+    if (f->enabled) u += f->potential_energy(s);
   return u;
 }
 
 double System::dissipated_power(const State& s) const {
   double p = 0.0;
-  for (const auto& f : forces_) p += f->dissipated_power(s);
+  for (const auto& f : forces_)
+    if (f->enabled) p += f->dissipated_power(s);
   return p;
 }
 

@@ -5,6 +5,7 @@
 // S = D M⁻¹ Dᵀ, factorized by Cholesky with a pivot-ratio condition indicator: a near-singular
 // constraint set is reported (SolveStatus), never answered with garbage.
 #pragma once
+#include <algorithm>
 #include <memory>
 #include <string>
 #include <vector>
@@ -41,6 +42,8 @@ class System {
 
   // initial coordinates from the bodies (q: 7 nb, v: 6 nb)
   void initial_coordinates(Eigen::VectorXd& q, Eigen::VectorXd& v) const;
+  // replaces the bodies' initial coordinates (after an assembly); the joints keep their geometry
+  void set_initial_coordinates(const Eigen::VectorXd& q, const Eigen::VectorXd& v);
 
   // assembled quantities at a state (Φ: nc, D: nc x nv, γ: nc, g: nv)
   void assemble(const State& s, Eigen::VectorXd& phi, Eigen::MatrixXd& D, Eigen::VectorXd& gamma) const;
@@ -55,14 +58,23 @@ class System {
   void coordinate_rates(const double* q, const double* v, double* qdot) const;
 
   double kinetic_energy(const State& s) const;
-  double potential_energy(const State& s) const;  // Σ force elements' stored energy
-  double dissipated_power(const State& s) const;  // Σ force elements' power (≤ 0)
+  double potential_energy(const State& s) const;  // Σ enabled force elements' stored energy
+  double dissipated_power(const State& s) const;  // Σ enabled force elements' power (≤ 0)
+
+  // the dissipated work of each dissipative element is integrated as a state of its own: nw()
+  // slots after (q, v), at least one (kept at zero when no element dissipates)
+  int nw() const { return std::max<int>(1, static_cast<int>(work_slot_.size())); }
+  // the work slot of force element f, or -1 when it does not dissipate
+  int work_slot(size_t f) const;
+  // power of each work slot (nw)
+  void dissipated_powers(const State& s, double* out) const;
 
  private:
   std::vector<Body> bodies_;
   std::vector<std::unique_ptr<Constraint>> constraints_;
   std::vector<std::unique_ptr<ForceElement>> forces_;
   std::vector<int> rows_;  // first row of each constraint
+  std::vector<size_t> work_slot_;  // the force element of each work slot
   int nc_ = 0;
   double alpha_ = 5.0, beta_ = 5.0, k_euler_ = 100.0, rcond_min_ = 1e-13;
   double last_rcond_ = 1.0;

@@ -27,4 +27,21 @@ void UniversalJoint::gamma(const State& s, Eigen::Ref<Eigen::VectorXd> out) cons
   out(3) = dot_gamma(bi, MovingVector(bi, g_.si), bj, MovingVector(bj, g_.sj));
 }
 
+std::vector<int> UniversalJoint::bodies() const { return {g_.i, g_.j}; }
+
+std::vector<Constraint::Attachment> UniversalJoint::attachments() const { return universal_attachments(g_); }
+
+Eigen::MatrixXd UniversalJoint::allowed_motions(const State& s, int nv) const {
+  // body i turns about s_j and about s_i, both through P (body j at rest)
+  Eigen::MatrixXd m = Eigen::MatrixXd::Zero(nv, 2);
+  const Vec3 P = s[g_.j].point(g_.sPj);
+  rotation_motion(s, g_.i, s[g_.j].A * g_.sj, P, m.col(0));
+  rotation_motion(s, g_.i, s[g_.i].A * g_.si, P, m.col(1));
+  return m;
+}
+
+std::vector<Constraint::Attachment> universal_attachments(const UniversalGeometry& g) {
+  return {{"Pj", g.j, g.sPj, false}, {"Pi", g.i, g.sPi, false}, {"sj", g.j, g.sj, true}, {"si", g.i, g.si, true}};
+}
+
 }  // namespace talus::core

@@ -13,6 +13,9 @@ struct UniversalGeometry {
   Vec3 si, sj;            // unit axes in their bodies
 };
 
+// P_j, P_i, s_j, s_i as attachments (poses.csv <joint>.Pj.x.., the renderer's link frame)
+std::vector<Constraint::Attachment> universal_attachments(const UniversalGeometry& g);
+
 class UniversalJoint final : public Constraint {
  public:
   // P, s_i, s_j in global coordinates at the initial configuration
@@ -24,6 +27,9 @@ class UniversalJoint final : public Constraint {
   void phi(const State& s, Eigen::Ref<Eigen::VectorXd> out) const override;
   void jacobian(const State& s, Eigen::Ref<Eigen::MatrixXd> out) const override;
   void gamma(const State& s, Eigen::Ref<Eigen::VectorXd> out) const override;
+  std::vector<int> bodies() const override;
+  std::vector<Attachment> attachments() const override;
+  Eigen::MatrixXd allowed_motions(const State& s, int nv) const override;
   const UniversalGeometry& geometry() const { return g_; }
 
  private:

@@ -35,7 +35,16 @@ CaseScene::CaseScene(const MeshSet& meshes, const std::filesystem::path& dir, st
   const auto ts = dir / "timeseries.csv";
   if (std::filesystem::exists(ts)) {
     const io::Table t = io::read_csv(ts);
-    const int ct = t.column("t"), cl = t.column("latitude_deg"), cg = t.column("longitude_deg");
+    // an element's outputs are <element>.<output>: the first element that reports a latitude
+    int cl = -1, cg = -1;
+    for (size_t c = 0; c < t.columns.size() && cl < 0; ++c) {
+      const std::string& n = t.columns[c];
+      if (n.size() > 13 && n.compare(n.size() - 13, 13, ".latitude_deg") == 0) {
+        cl = static_cast<int>(c);
+        cg = t.column(n.substr(0, n.size() - 13) + ".longitude_deg");
+      }
+    }
+    const int ct = t.column("t");
     if (ct >= 0 && cl >= 0 && cg >= 0)
       for (const auto& row : t.rows) {
         ts_t_.push_back(row[static_cast<size_t>(ct)]);
@@ -81,8 +90,10 @@ void CaseScene::add_bones(Frame& f, const Pose& pose, double tint, const Pose* d
 void CaseScene::add_markers(Frame& f, const Pose& pose) const {
   for (const auto& [name, j] : pose.joints) {
     const double h = 0.075;
-    f.prims.push_back({Prim::Cylinder, cylinder_between(j.Pj - h * j.sj, j.Pj + h * j.sj, 0.0018), Vec4(0.95, 0.55, 0.10, 1), false});
-    f.prims.push_back({Prim::Cylinder, cylinder_between(j.Pi - h * j.si, j.Pi + h * j.si, 0.0018), Vec4(0.55, 0.25, 0.80, 1), false});
+    if (j.axes) {
+      f.prims.push_back({Prim::Cylinder, cylinder_between(j.Pj - h * j.sj, j.Pj + h * j.sj, 0.0018), Vec4(0.95, 0.55, 0.10, 1), false});
+      f.prims.push_back({Prim::Cylinder, cylinder_between(j.Pi - h * j.si, j.Pi + h * j.si, 0.0018), Vec4(0.55, 0.25, 0.80, 1), false});
+    }
     if ((j.Pi - j.Pj).norm() > 1e-6)
       f.prims.push_back({Prim::Cylinder, cylinder_between(j.Pj, j.Pi, 0.0028), Vec4(0.25, 0.25, 0.28, 1), false});
     f.prims.push_back({Prim::Sphere, sphere_at(j.Pj, 0.0040), Vec4(0.95, 0.55, 0.10, 1), false});

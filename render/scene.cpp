@@ -113,14 +113,21 @@ Poses Poses::load(const std::filesystem::path& csv, const Model& model) {
         throw ConfigError(csv.string() + ":1: expected columns " + b.name + ".x," + b.name + ".y,...," + b.name + ".e3 in order");
     p.body_col_.push_back(c);
   }
+  // each joint's attachments (docs/LAYOUT.md "poses.csv"): points Pj, Pi and axes sj, si, as present
   for (const auto& j : model.joints) {
-    const int c = t.column(j.name + ".Pj.x");
-    if (c < 0) continue;
-    static const char* names[] = {".Pj.x", ".Pj.y", ".Pj.z", ".Pi.x", ".Pi.y", ".Pi.z", ".sj.x", ".sj.y", ".sj.z", ".si.x", ".si.y", ".si.z"};
-    for (int k = 0; k < 12; ++k)
-      if (t.column(j.name + names[k]) != c + k)
-        throw ConfigError(csv.string() + ":1: expected columns " + j.name + ".Pj.x..z, .Pi.x..z, .sj.x..z, .si.x..z in order");
-    p.joint_col_[j.name] = c;
+    std::array<int, 4> cols{-1, -1, -1, -1};
+    static const char* att[] = {".Pj", ".Pi", ".sj", ".si"};
+    for (int a = 0; a < 4; ++a) {
+      const int c = t.column(j.name + att[a] + ".x");
+      if (c < 0) continue;
+      if (t.column(j.name + att[a] + ".y") != c + 1 || t.column(j.name + att[a] + ".z") != c + 2)
+        throw ConfigError(csv.string() + ":1: expected columns " + j.name + att[a] + ".x,.y,.z in order");
+      cols[static_cast<size_t>(a)] = c;
+    }
+    if (cols[0] < 0) continue;  // nothing to draw at
+    if (cols[1] < 0 || (cols[2] < 0) != (cols[3] < 0))
+      throw ConfigError(csv.string() + ":1: expected columns " + j.name + ".Pi.x..z (and both or neither of .sj, .si)");
+    p.joint_col_[j.name] = cols;
   }
   if (t.rows.empty()) throw ConfigError(csv.string() + ": no rows");
   for (size_t i = 0; i < t.rows.size(); ++i) {
@@ -153,8 +160,10 @@ Pose Poses::at(double t) const {
     if (qa.dot(qb) < 0) qb = -qb;  // same rotation, nearer sign
     p.bodies.push_back({v3(c), ((1 - w) * qa + w * qb).normalized()});
   }
-  for (const auto& [name, c] : joint_col_)
-    p.joints[name] = {v3(c), v3(c + 3), v3(c + 6).normalized(), v3(c + 9).normalized()};
+  for (const auto& [name, c] : joint_col_) {
+    if (c[2] >= 0) p.joints[name] = {v3(c[0]), v3(c[1]), v3(c[2]).normalized(), v3(c[3]).normalized(), true};
+    else p.joints[name] = {v3(c[0]), v3(c[1]), Vec3::Zero(), Vec3::Zero(), false};
+  }
   return p;
 }
 

@@ -51,11 +51,12 @@ struct BodyPose {
 };
 struct JointPose {
   Vec3 Pj, Pi, sj, si;
+  bool axes = true;  // false: a joint with points only (spherical); sj, si are then zero
 };
 struct Pose {
   double t = 0;
   std::vector<BodyPose> bodies;              // model order
-  std::map<std::string, JointPose> joints;   // universal / modified universal joints
+  std::map<std::string, JointPose> joints;   // every joint with attachment points (poses.csv <joint>.Pj..)
 };
 
 // poses.csv: dense solution sampled at report instants; at(t) interpolates linearly (positions,
@@ -73,7 +74,7 @@ class Poses {
   std::vector<double> t_;
   std::vector<std::vector<double>> rows_;
   std::vector<int> body_col_;  // first column (x) of each body
-  std::map<std::string, int> joint_col_;  // first column (Pj.x) of each joint
+  std::map<std::string, std::array<int, 4>> joint_col_;  // first columns of Pj, Pi, sj, si (-1: absent)
 };
 
 // Placement data: which mesh follows what, and where it sits at t = 0.

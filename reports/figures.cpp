@@ -125,6 +125,14 @@ bool has_cols(const CaseData* c, std::initializer_list<const char*> cols) {
   return true;
 }
 
+// an element's output column <element>.<output> (the first element that has it), else `output`
+std::string output_col(const CaseData* c, const std::string& output) {
+  if (!c || !c->ts) return output;
+  for (const auto& n : c->ts->columns)
+    if (n.size() > output.size() + 1 && n.compare(n.size() - output.size() - 1, std::string::npos, "." + output) == 0) return n;
+  return output;
+}
+
 Panel plane_panel(const std::string& title, const Plane& pl) {
   Panel p;
   p.title = title;
@@ -652,10 +660,11 @@ FigureSpec fig_latitude(const RunData& run) {
     p.yname = "angle [deg]";
     p.y_from_zero = true;
     const CaseData* c = usable(run, cases[k][0], cases[k][1], f.notes);
-    if (has_cols(c, {"latitude_deg", "sigma_max_deg"})) {
+    const std::string lat = output_col(c, "latitude_deg"), smax = output_col(c, "sigma_max_deg");
+    if (has_cols(c, {lat.c_str(), smax.c_str()})) {
       bool modified = std::string(cases[k][1]).rfind("modified", 0) == 0;
-      p.series.push_back(b.line(*c, "t", "sigma_max_deg", "limit \u03c3_max(\u03c8)", style_of("#222222", 1.1, "5 3")));
-      p.series.push_back(b.line(*c, "t", "latitude_deg", modified ? "latitude \u03c3, modified" : "latitude \u03c3, classical",
+      p.series.push_back(b.line(*c, "t", smax, "limit \u03c3_max(\u03c8)", style_of("#222222", 1.1, "5 3")));
+      p.series.push_back(b.line(*c, "t", lat, modified ? "latitude \u03c3, modified" : "latitude \u03c3, classical",
                                 style_of(modified ? svg::kModified : svg::kClassical)));
     } else if (c) {
       f.notes.push_back(c->id() + ": timeseries.csv has no latitude_deg or sigma_max_deg");

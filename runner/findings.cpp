@@ -25,7 +25,11 @@ std::optional<Series> load(const fs::path& run, const std::string& study, const 
   Series s;
   s.t = t.series("t"); s.x = t.series("x"); s.y = t.series("y"); s.z = t.series("z");
   s.vy = t.series("vy"); s.ay = t.series("ay"); s.energy = t.series("energy");
-  s.lat = t.series("latitude_deg"); s.lon = t.series("longitude_deg"); s.m_mr = t.series("m_mr");
+  // the cone's outputs are <element>.<output>: the element that reports a latitude
+  std::string cone;
+  for (const auto& c : t.columns)
+    if (c.size() > 13 && c.compare(c.size() - 13, 13, ".latitude_deg") == 0) { cone = c.substr(0, c.size() - 13); break; }
+  s.lat = t.series(cone + ".latitude_deg"); s.lon = t.series(cone + ".longitude_deg"); s.m_mr = t.series(cone + ".moment_N_m");
   return s;
 }
 

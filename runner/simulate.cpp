@@ -13,8 +13,6 @@ namespace talus::runner {
 
 namespace {
 
-constexpr double kRad = 180.0 / std::numbers::pi;
-
 // shortest representation that reads back to the same double (exact and deterministic)
 void put(std::string& out, double v) {
   char buf[32];
@@ -24,11 +22,13 @@ void put(std::string& out, double v) {
 
 }  // namespace
 
-const std::vector<std::string>& timeseries_columns() {
-  static const std::vector<std::string> cols = {
-      "t", "x", "y", "z", "vx", "vy", "vz", "ax", "ay", "az", "energy", "latitude_deg", "longitude_deg",
-      "constraint_norm", "kinetic", "potential", "stored", "damper_work", "energy_balance", "sigma_max_deg",
-      "kappa_deg", "m_mr", "m_d", "euler_norm_dev"};
+std::vector<std::string> timeseries_columns(const core::System& sys) {
+  std::vector<std::string> cols = {"t", "x", "y", "z", "vx", "vy", "vz", "ax", "ay", "az", "energy", "kinetic",
+                                   "potential", "energy_balance", "constraint_norm", "euler_norm_dev"};
+  for (const auto& c : sys.constraints())
+    for (const auto& o : c->output_names()) cols.push_back(c->name + "." + o);
+  for (const auto& f : sys.forces())
+    for (const auto& o : f->output_names()) cols.push_back(f->name + "." + o);
   return cols;
 }
 
@@ -57,8 +57,17 @@ CaseResult run_case(const CaseSpec& spec, const io::JsonDoc& model_doc, bool out
   try {
     integ.emplace(sys, spec.solver);
     const int nq = sys.nq(), n = integ->size(), ob = model->observe;
-    const auto& cols = timeseries_columns();
+    const std::vector<std::string> cols = timeseries_columns(sys);
+    const int nw = sys.nw();
     std::vector<double> ydot(static_cast<size_t>(n));
+    std::vector<double> vals(cols.size());
+    std::vector<core::Constraint::Attachment> attachments;  // poses.csv: every joint's, in model order
+    std::vector<std::string> attachment_cols;
+    for (const auto& c : sys.constraints())
+      for (const auto& a : c->attachments()) {
+        attachments.push_back(a);
+        for (const char* x : {".x", ".y", ".z"}) attachment_cols.push_back(c->name + "." + a.name + x);
+      }
     core::State s;
     double e0_total = 0.0, e0_mech = 0.0;
 
@@ -68,23 +77,16 @@ CaseResult run_case(const CaseSpec& spec, const io::JsonDoc& model_doc, bool out
       core::make_state(sys.nb(), y, y + nq, t, s);
       const double cn = sys.last_phi().size() ? sys.last_phi().norm() : 0.0;
       const double kin = sys.kinetic_energy(s);
-      const double pot = model->gravity ? model->gravity->potential_energy(s) : 0.0;
-      const double stored = model->cone ? model->cone->potential_energy(s) : 0.0;
-      const double work = y[n - 1];
-      const double total = kin + pot + stored - work;
+      const double pot = sys.potential_energy(s);  // every element's stored energy
+      double work = 0.0;                           // every element's dissipated work (≤ 0)
+      for (int w = 0; w < nw; ++w) work += y[nq + sys.nv() + w];
+      const double total = kin + pot - work;
       if (first) { e0_total = total; e0_mech = kin + pot; }
       double euler_dev = 0.0;
       for (int k = 0; k < sys.nb(); ++k) {
         const Eigen::Map<const Eigen::Vector4d> p(y + 7 * k + 3);
         euler_dev = std::max(euler_dev, std::abs(p.norm() - 1.0));
       }
-      core::ConeAngles ang;
-      double m_mr = 0.0;
-      if (model->cone) {
-        ang = model->cone->angles(s);
-        m_mr = model->cone->moment(s).norm();
-      }
-      const double m_d = model->damper ? model->damper->moment(s).norm() : 0.0;
       res.max_constraint_norm = std::max(res.max_constraint_norm, cn);
       res.euler_norm_max_dev = std::max(res.euler_norm_max_dev, euler_dev);
       res.euler_norm_drift = euler_dev;  // the last row's is kept
@@ -94,26 +96,35 @@ CaseResult run_case(const CaseSpec& spec, const io::JsonDoc& model_doc, bool out
       if (!outputs) return;
       const core::BodyState& b = s[ob];
       const double* a = ydot.data() + nq + 6 * ob;
-      const double vals[] = {t, b.r.x(), b.r.y(), b.r.z(), b.rd.x(), b.rd.y(), b.rd.z(), a[0], a[1], a[2],
-                             kin + pot, ang.sigma * kRad, ang.psi * kRad, cn, kin, pot, stored, work, balance,
-                             ang.sigma_max * kRad, ang.kappa * kRad, m_mr, m_d, euler_dev};
-      static_assert(sizeof vals / sizeof vals[0] == 24);
-      for (size_t c = 0; c < cols.size(); ++c) {
-        if (c) { res.timeseries_csv += ','; res.timeseries_sto += '\t'; }
-        put(res.timeseries_csv, vals[c]);
-        put(res.timeseries_sto, vals[c]);  // angles are already in degrees
+      const double head[] = {t, b.r.x(), b.r.y(), b.r.z(), b.rd.x(), b.rd.y(), b.rd.z(), a[0], a[1], a[2],
+                             kin + pot, kin, pot, balance, cn, euler_dev};
+      size_t c = 0;
+      for (double v : head) vals[c++] = v;
+      for (const auto& j : sys.constraints()) {
+        j->outputs(s, vals.data() + c);
+        c += j->output_names().size();
+      }
+      for (size_t f = 0; f < sys.forces().size(); ++f) {
+        const auto& e = sys.forces()[f];
+        const int slot = sys.work_slot(f);
+        e->outputs(s, slot >= 0 ? y[nq + sys.nv() + slot] : 0.0, vals.data() + c);
+        c += e->output_names().size();
+      }
+      for (size_t k = 0; k < cols.size(); ++k) {
+        if (k) { res.timeseries_csv += ','; res.timeseries_sto += '\t'; }
+        put(res.timeseries_csv, vals[k]);
+        put(res.timeseries_sto, vals[k]);  // angles are already in degrees
       }
       res.timeseries_csv += '\n';
       res.timeseries_sto += '\n';
       put(res.poses_csv, t);
       for (int k = 0; k < sys.nb(); ++k) {
-        for (int c = 0; c < 7; ++c) { res.poses_csv += ','; put(res.poses_csv, c < 3 ? s[k].r(c) : s[k].p(c - 3)); }
+        for (int q = 0; q < 7; ++q) { res.poses_csv += ','; put(res.poses_csv, q < 3 ? s[k].r(q) : s[k].p(q - 3)); }
       }
-      for (const auto& j : model->axis_joints) {
-        const core::BodyState &bi = s[j.g.i], &bj = s[j.g.j];
-        const Eigen::Vector3d v4[4] = {bj.point(j.g.sPj), bi.point(j.g.sPi), bj.A * j.g.sj, bi.A * j.g.si};
-        for (const auto& v : v4)
-          for (int c = 0; c < 3; ++c) { res.poses_csv += ','; put(res.poses_csv, v(c)); }
+      for (const auto& at : attachments) {
+        const core::BodyState& bb = s[at.body];
+        const Eigen::Vector3d v = at.axis ? Eigen::Vector3d(bb.A * at.local) : bb.point(at.local);
+        for (int q = 0; q < 3; ++q) { res.poses_csv += ','; put(res.poses_csv, v(q)); }
       }
       res.poses_csv += '\n';
     };
@@ -124,9 +135,7 @@ CaseResult run_case(const CaseSpec& spec, const io::JsonDoc& model_doc, bool out
       res.poses_csv += "t";
       for (const auto& b : sys.bodies())
         for (const char* c : {".x", ".y", ".z", ".e0", ".e1", ".e2", ".e3"}) res.poses_csv += "," + b.name + c;
-      for (const auto& j : model->axis_joints)
-        for (const char* p : {".Pj", ".Pi", ".sj", ".si"})
-          for (const char* c : {".x", ".y", ".z"}) res.poses_csv += "," + j.name + p + c;
+      for (const auto& c : attachment_cols) res.poses_csv += "," + c;
       res.poses_csv += '\n';
     }
     row(0.0, integ->y(), true);
@@ -161,9 +170,10 @@ CaseResult run_case(const CaseSpec& spec, const io::JsonDoc& model_doc, bool out
   res.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (progress) { progress->t = res.ok ? horizon_s : progress->t.load(); progress->state = res.ok ? 2 : 3; }
   if (outputs && res.ok) {
+    const std::vector<std::string> cols = timeseries_columns(sys);
     std::string sto = "timeseries\nversion=1\nnRows=" + std::to_string(res.rows) + "\nnColumns=" +
-                      std::to_string(timeseries_columns().size()) + "\ninDegrees=yes\nendheader\ntime";
-    for (size_t c = 1; c < timeseries_columns().size(); ++c) sto += "\t" + timeseries_columns()[c];
+                      std::to_string(cols.size()) + "\ninDegrees=yes\nendheader\ntime";
+    for (size_t c = 1; c < cols.size(); ++c) sto += "\t" + cols[c];
     res.timeseries_sto = sto + "\n" + res.timeseries_sto;
   }
   return res;

@@ -26,8 +26,10 @@ struct CaseResult {
   json model;
 };
 
-// the columns of timeseries.csv, in order (docs/LAYOUT.md)
-const std::vector<std::string>& timeseries_columns();
+// the columns of timeseries.csv, in order (docs/LAYOUT.md): t, the observed body's x..az, the
+// system's energy, kinetic, potential, energy_balance, constraint_norm, euler_norm_dev, then every
+// joint's and force element's named outputs as <element>.<output> in model order
+std::vector<std::string> timeseries_columns(const core::System& sys);
 
 // live progress of one case, read by the progress printer of another thread
 struct Progress {

@@ -337,7 +337,8 @@ TEST_F(Check, DefaultTolerancesFollowTheSolver) {
   EXPECT_EQ(cn.rtol, 0.0);
   EXPECT_DOUBLE_EQ(cn.atol, 1e-9);  // the floor of the diagnostics
   EXPECT_EQ(tc::column_class("latitude_deg"), "angles");
-  EXPECT_EQ(tc::column_class("damper_work"), "energy");
+  EXPECT_EQ(tc::column_class("ankle_damper.work_J"), "energy");
+  EXPECT_EQ(tc::column_class("ankle_rom.moment_N_m"), "moments");
   EXPECT_EQ(tc::column_class("vy"), "velocities");
   EXPECT_EQ(tc::column_class("az"), "accelerations");
 }

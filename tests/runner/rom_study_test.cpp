@@ -37,9 +37,10 @@ class RomEnergy : public ::testing::TestWithParam<const char*> {};
 TEST_P(RomEnergy, BalanceHoldsToTheIntegrationTolerance) {
   const Rom c = run(GetParam());
   ASSERT_TRUE(c.r.ok) << c.r.error;
-  const auto e = c.t.series("energy"), bal = c.t.series("energy_balance"), m = c.t.series("m_mr"),
-             w = c.t.series("damper_work"), stored = c.t.series("stored"), kin = c.t.series("kinetic"),
-             pot = c.t.series("potential");
+  const auto e = c.t.series("energy"), bal = c.t.series("energy_balance"), m = c.t.series("ankle_rom.moment_N_m"),
+             w = c.t.series("ankle_damper.work_J"), stored = c.t.series("ankle_rom.stored_J"), kin = c.t.series("kinetic"),
+             pot = c.t.series("potential"), grav = c.t.series("gravity.potential_J"), power = c.t.series("ankle_damper.power_W"),
+             t = c.t.series("t");
   const bool damped = std::string(GetParam()).find("damped") != std::string::npos;
   int contacts = 0;
   double worst = 0.0;
@@ -47,20 +48,27 @@ TEST_P(RomEnergy, BalanceHoldsToTheIntegrationTolerance) {
     if (i && m[i] > 0 && m[i - 1] == 0) ++contacts;
     worst = std::max(worst, std::abs(bal[i]));
     // the balance column is what it says it is
-    EXPECT_NEAR(bal[i], kin[i] + pot[i] + stored[i] - w[i] - (kin[0] + pot[0] + stored[0] - w[0]), 1e-12);
+    // potential is every element's stored energy, energy = kinetic + potential
+    EXPECT_NEAR(pot[i], grav[i] + stored[i], 1e-12);
+    EXPECT_NEAR(e[i], kin[i] + pot[i], 1e-12);
+    EXPECT_NEAR(bal[i], kin[i] + pot[i] - w[i] - (kin[0] + pot[0] - w[0]), 1e-12);
     if (damped) EXPECT_LE(w[i], 0.0);
     else EXPECT_EQ(w[i], 0.0);
+    // the work column integrates the power column (trapezoidal rule, loose)
+    if (i && damped) {
+      EXPECT_NEAR(w[i] - w[i - 1], 0.5 * (power[i] + power[i - 1]) * (t[i] - t[i - 1]), 1e-4 * std::abs(e[0]) + 1e-6);
+    }
   }
   EXPECT_GT(contacts, 0) << "the foot never reached the cone";
   EXPECT_LE(worst, 1e-7 * std::abs(e[0]));
   std::printf("[%s] %d contacts, max |energy balance| %.2e J (E0 = %.4f J), damper work %.4f J\n", GetParam(),
               contacts, worst, e[0], w.back());
   if (damped) {
-    // mechanical energy falls: the damper took it
+    // the energy falls: the damper took it
     EXPECT_LT(e.back(), e[0] - 0.1);
   } else {
-    // no dissipation: mechanical energy only dips while the cone stores it
-    EXPECT_NEAR(e.back() + stored.back(), e[0], 1e-7 * std::abs(e[0]));
+    // no dissipation: kinetic + gravitational energy only dips while the cone stores it
+    EXPECT_NEAR(kin.back() + grav.back() + stored.back(), e[0], 1e-7 * std::abs(e[0]));
   }
 }
 
@@ -71,8 +79,8 @@ class RomRest : public ::testing::TestWithParam<const char*> {};
 TEST_P(RomRest, DampedFootComesToRestAgainstThePlantarflexionLimit) {
   const Rom c = run(GetParam());
   ASSERT_TRUE(c.r.ok) << c.r.error;
-  const auto t = c.t.series("t"), lat = c.t.series("latitude_deg"), lon = c.t.series("longitude_deg"),
-             smax = c.t.series("sigma_max_deg"), vx = c.t.series("vx"), vy = c.t.series("vy"), vz = c.t.series("vz");
+  const auto t = c.t.series("t"), lat = c.t.series("ankle_rom.latitude_deg"), lon = c.t.series("ankle_rom.longitude_deg"),
+             smax = c.t.series("ankle_rom.sigma_max_deg"), vx = c.t.series("vx"), vy = c.t.series("vy"), vz = c.t.series("vz");
   const size_t n = t.size() - 1;
   const double speed_end = std::sqrt(vx[n] * vx[n] + vy[n] * vy[n] + vz[n] * vz[n]);
   const size_t one_s_before = n - 1000;

@@ -1,0 +1,248 @@
+// Every registered joint type, built from its registry example through the model loader:
+//   - D v equals the central difference of Φ along a motion with velocity v, γ equals minus the
+//     central difference of D v (no misprint of any joint's equations survives);
+//   - at random assembled states (Newton assembly from random perturbations) the null space of D
+//     has the joint's degrees of freedom, and the joint's allowed motions (stated from its geometry)
+//     lie in it and, with the motions every joint allows, span it;
+//   - "frame": "body" gives the same resolved joint as global coordinates.
+// The JSON Schema of the model format is generated from the registries and committed.
+#include <fstream>
+#include <random>
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+#include "core/assembly.h"
+#include "runner/elements.h"
+#include "runner/model.h"
+#include "test_support.h"
+
+namespace talus::test {
+namespace {
+
+using runner::json;
+
+constexpr double kStep = 1e-5;
+constexpr double kTolJacobian = 1e-7;
+constexpr double kTolGamma = 1e-6;
+
+// two bodies "a" (body_i of the examples) and "b" in arbitrary poses
+json two_body_model() {
+  return json::parse(R"({"name": "registry test", "gravity_m_s2": [0, 0, -9.81], "bodies": [
+    {"name": "a", "mass_kg": 1.0, "inertia_kg_m2": [0.1, 0.2, 0.3], "position_m": [0.1, -0.2, 0.3],
+     "euler_parameters": [0.9, 0.1, -0.3, 0.2]},
+    {"name": "b", "mass_kg": 2.0, "inertia_kg_m2": [0.3, 0.1, 0.2], "position_m": [-0.1, 0.25, 0.05],
+     "euler_parameters": [0.7, -0.2, 0.4, 0.5]}], "joints": [], "forces": []})");
+}
+
+json normalized_bodies(json m) {
+  for (auto& b : m["bodies"]) {
+    Vec4 p(b["euler_parameters"][0], b["euler_parameters"][1], b["euler_parameters"][2], b["euler_parameters"][3]);
+    p.normalize();
+    b["euler_parameters"] = {p(0), p(1), p(2), p(3)};
+  }
+  return m;
+}
+
+std::optional<runner::Model> build(const json& model, std::string* messages = nullptr) {
+  const io::JsonDoc doc = io::JsonDoc::parse(model.dump(), "registry_test.json");
+  runner::Errors errors;
+  auto m = runner::build_model(doc, doc.root(), errors);
+  if (messages) {
+    try { errors.throw_if_any(); } catch (const std::exception& e) { *messages = e.what(); }
+  }
+  return m;
+}
+
+runner::Model joint_model(const runner::JointType& t, json keys = json()) {
+  json m = normalized_bodies(two_body_model());
+  json j = keys.is_null() ? t.example : keys;
+  j["name"] = "j";
+  j["type"] = t.name;
+  m["joints"].push_back(j);
+  std::string msg;
+  auto built = build(m, &msg);
+  if (!built) throw std::runtime_error(t.name + ": the registry example does not load: " + msg);
+  return std::move(*built);
+}
+
+TEST(Registry, EveryJointTypeHasAnExampleThatLoads) {
+  ASSERT_GE(runner::joint_types().size(), 6u);
+  for (const auto& t : runner::joint_types()) {
+    const auto m = joint_model(t);
+    ASSERT_EQ(m.system->constraints().size(), 1u) << t.name;
+    EXPECT_EQ(m.system->constraints()[0]->name, "j");
+  }
+}
+
+TEST(Registry, JointDerivativesMatchFiniteDifferences) {
+  for (const auto& t : runner::joint_types()) {
+    const auto m = joint_model(t);
+    const core::Constraint& c = *m.system->constraints()[0];
+    const int rows = c.rows(), nb = 2, nv = 12;
+    std::mt19937 rng(42);
+    for (int trial = 0; trial < 20; ++trial) {
+      Eigen::VectorXd q, v;
+      random_coordinates(nb, rng, q, v);
+      core::State s;
+      core::make_state(nb, q.data(), v.data(), 0.0, s);
+      Eigen::MatrixXd D = Eigen::MatrixXd::Zero(rows, nv), Dp = D, Dm = D;
+      Eigen::VectorXd gamma(rows), phi_p(rows), phi_m(rows);
+      c.jacobian(s, D);
+      c.gamma(s, gamma);
+      const core::State sp = moved_state(nb, q, v, kStep), sm = moved_state(nb, q, v, -kStep);
+      c.phi(sp, phi_p);
+      c.phi(sm, phi_m);
+      const Eigen::VectorXd Dv = D * v, fd_phi = (phi_p - phi_m) / (2.0 * kStep);
+      EXPECT_LE((Dv - fd_phi).norm(), kTolJacobian * std::max(1.0, Dv.norm())) << t.name << " trial " << trial;
+      c.jacobian(sp, Dp);
+      c.jacobian(sm, Dm);
+      const Eigen::VectorXd fd_gamma = -(Dp * v - Dm * v) / (2.0 * kStep);
+      EXPECT_LE((gamma - fd_gamma).norm(), kTolGamma * std::max(1.0, gamma.norm())) << t.name << " trial " << trial;
+    }
+  }
+}
+
+int rank_of(const Eigen::MatrixXd& M) {
+  if (M.cols() == 0 || M.rows() == 0) return 0;
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(M);
+  const auto& s = svd.singularValues();
+  int r = 0;
+  for (int i = 0; i < s.size(); ++i)
+    if (s(i) > 1e-9 * std::max(1.0, s(0))) ++r;
+  return r;
+}
+
+TEST(Registry, AllowedMotionsSpanTheNullSpaceOfD) {
+  for (const auto& t : runner::joint_types()) {
+    const auto m = joint_model(t);
+    const core::System& sys = *m.system;
+    const core::Constraint& c = *sys.constraints()[0];
+    const std::vector<int> joined = c.bodies();
+    std::mt19937 rng(11);
+    std::normal_distribution<double> n(0.0, 1.0);
+    for (int trial = 0; trial < 10; ++trial) {
+      // a random assembled state: perturb the initial one, then assemble
+      Eigen::VectorXd q, v;
+      sys.initial_coordinates(q, v);
+      for (int k = 0; k < 2; ++k) {
+        q.segment<3>(7 * k) += 0.05 * Vec3(n(rng), n(rng), n(rng));
+        Vec4 p = q.segment<4>(7 * k + 3) + 0.2 * Vec4(n(rng), n(rng), n(rng), n(rng));
+        q.segment<4>(7 * k + 3) = p.normalized();
+      }
+      const core::AssemblyResult a = core::assemble_positions(sys, q, 1e-13);
+      ASSERT_TRUE(a.converged) << t.name << ": |Phi| = " << a.phi_after;
+      core::State s;
+      core::make_state(2, q.data(), Eigen::VectorXd::Zero(12).eval().data(), 0.0, s);
+      Eigen::MatrixXd D = Eigen::MatrixXd::Zero(c.rows(), 12);
+      c.jacobian(s, D);
+      const int nullity = 12 - rank_of(D);
+      // expected: the free bodies' motions, the joined bodies moving together, the joint's own
+      const int expected = 12 - 6 * static_cast<int>(joined.size()) + (joined.size() == 2 ? 6 : 0) + t.dof;
+      EXPECT_EQ(nullity, expected) << t.name << " trial " << trial;
+      const Eigen::MatrixXd S = c.allowed_motions(s, 12);
+      EXPECT_EQ(S.cols(), t.dof) << t.name;
+      EXPECT_LE((D * S).norm(), 1e-12 * std::max(1.0, S.norm())) << t.name << " trial " << trial;
+      // motions every joint allows: the bodies it does not join move freely; two joined bodies
+      // may move as one rigid body
+      Eigen::MatrixXd E(12, 0);
+      auto add = [&](const Eigen::VectorXd& col) { E.conservativeResize(12, E.cols() + 1); E.col(E.cols() - 1) = col; };
+      for (int k = 0; k < 2; ++k)
+        if (std::find(joined.begin(), joined.end(), k) == joined.end())
+          for (int d = 0; d < 6; ++d) { Eigen::VectorXd e = Eigen::VectorXd::Zero(12); e(6 * k + d) = 1; add(e); }
+      if (joined.size() == 2)
+        for (int d = 0; d < 6; ++d) {
+          Eigen::VectorXd e = Eigen::VectorXd::Zero(12);
+          for (int k : joined) {
+            if (d < 3) e(6 * k + d) = 1;
+            else core::rotation_motion(s, k, Vec3::Unit(d - 3), Vec3::Zero(), e);
+          }
+          add(e);
+        }
+      for (int k = 0; k < S.cols(); ++k) add(S.col(k));
+      EXPECT_LE((D * E).norm(), 1e-12 * std::max(1.0, E.norm())) << t.name;
+      EXPECT_EQ(rank_of(E), nullity) << t.name << ": the allowed motions do not span the null space of D";
+    }
+  }
+}
+
+// the example's points and axes re-expressed in the frames of the bodies their keys name
+json in_body_frames(const runner::JointType& t, const json& example, const json& model) {
+  json out = example;
+  out["frame"] = "body";
+  for (const auto& k : t.keys) {
+    if ((k.kind != runner::KeyKind::kPoint && k.kind != runner::KeyKind::kAxis) || !example.contains(k.name)) continue;
+    EXPECT_FALSE(k.frame.empty()) << t.name << "/" << k.name << " names no body frame";
+    const std::string body = example.at(k.frame);
+    const json* b = nullptr;
+    for (const auto& bb : model["bodies"])
+      if (bb["name"] == body) b = &bb;
+    const Vec4 p(b->at("euler_parameters")[0], b->at("euler_parameters")[1], b->at("euler_parameters")[2], b->at("euler_parameters")[3]);
+    const Mat3 A = core::rotation_from_euler(p);
+    const Vec3 r(b->at("position_m")[0], b->at("position_m")[1], b->at("position_m")[2]);
+    const json& v = example[k.name];
+    Vec3 g;
+    if (v.is_object()) {  // {"along", "tilt_deg"}: read it through the loader's own global result
+      const auto m = joint_model(t, example);
+      const json& rv = m.resolved["joints"][0][k.name];
+      g = Vec3(rv[0], rv[1], rv[2]);
+    } else {
+      g = Vec3(v[0], v[1], v[2]);
+    }
+    const Vec3 l = k.kind == runner::KeyKind::kPoint ? Vec3(A.transpose() * (g - r)) : Vec3(A.transpose() * g);
+    out[k.name] = {l.x(), l.y(), l.z()};
+  }
+  return out;
+}
+
+TEST(Registry, BodyFrameGivesTheSameJointAsGlobal) {
+  const json model = normalized_bodies(two_body_model());
+  for (const auto& t : runner::joint_types()) {
+    const auto global = joint_model(t);
+    const auto local = joint_model(t, in_body_frames(t, t.example, model));
+    const json& g = global.resolved["joints"][0];
+    const json& l = local.resolved["joints"][0];
+    for (auto it = g.begin(); it != g.end(); ++it) {
+      ASSERT_TRUE(l.contains(it.key())) << t.name << "/" << it.key();
+      if (it->is_array()) {
+        for (size_t c = 0; c < it->size(); ++c)
+          EXPECT_NEAR((*it)[c].get<double>(), l[it.key()][c].get<double>(), 1e-12) << t.name << "/" << it.key();
+      } else if (it.key() != "frame") {
+        EXPECT_EQ(*it, l[it.key()]) << t.name << "/" << it.key();
+      }
+    }
+  }
+}
+
+TEST(Registry, UndeclaredKeysAreRefusedNamingTheValidOnes) {
+  for (const auto& t : runner::joint_types()) {
+    json m = normalized_bodies(two_body_model());
+    json j = t.example;
+    j["name"] = "j";
+    j["type"] = t.name;
+    j["no_such_key_m"] = 1.0;
+    m["joints"].push_back(j);
+    std::string msg;
+    EXPECT_FALSE(build(m, &msg)) << t.name;
+    EXPECT_NE(msg.find("/joints/0/no_such_key_m"), std::string::npos) << msg;
+    for (const auto& k : t.keys) EXPECT_NE(msg.find(k.name), std::string::npos) << t.name << ": " << msg;
+  }
+}
+
+TEST(Registry, SchemaIsGeneratedFromTheRegistries) {
+  const std::string file = TALUS_TEST_SOURCE_DIR "/docs/model.schema.json";
+  const std::string generated = runner::model_schema().dump(2) + "\n";
+  if (std::getenv("TALUS_WRITE_SCHEMA")) std::ofstream(file) << generated;
+  std::ifstream in(file);
+  std::stringstream committed;
+  committed << in.rdbuf();
+  EXPECT_EQ(committed.str(), generated) << file << " is stale: regenerate it with TALUS_WRITE_SCHEMA=1 build/tests/core/talus_core_tests --gtest_filter=Registry.Schema*";
+  const json schema = json::parse(generated);
+  const auto& joints = schema["properties"]["joints"]["items"]["oneOf"];
+  ASSERT_EQ(joints.size(), runner::joint_types().size());
+  for (size_t k = 0; k < joints.size(); ++k)
+    for (const auto& key : runner::joint_types()[k].keys) EXPECT_TRUE(joints[k]["properties"].contains(key.name)) << key.name;
+}
+
+}  // namespace
+}  // namespace talus::test
