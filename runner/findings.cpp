@@ -29,7 +29,11 @@ std::optional<Series> load(const fs::path& run, const std::string& study, const 
   std::string cone;
   for (const auto& c : t.columns)
     if (c.size() > 13 && c.compare(c.size() - 13, 13, ".latitude_deg") == 0) { cone = c.substr(0, c.size() - 13); break; }
-  s.lat = t.series(cone + ".latitude_deg"); s.lon = t.series(cone + ".longitude_deg"); s.m_mr = t.series(cone + ".moment_N_m");
+  if (cone.empty()) {  // a run written before the element columns
+    s.lat = t.series("latitude_deg"); s.lon = t.series("longitude_deg"); s.m_mr = t.series("m_mr");
+  } else {
+    s.lat = t.series(cone + ".latitude_deg"); s.lon = t.series(cone + ".longitude_deg"); s.m_mr = t.series(cone + ".moment_N_m");
+  }
   return s;
 }
 
