@@ -5,6 +5,9 @@ namespace talus::core {
 SphericalJoint::SphericalJoint(int i, const Body& bi, int j, const Body& bj, const Vec3& P)
     : i_(i), j_(j), sPi_(local_point(bi, P)), sPj_(local_point(bj, P)) {}
 
+SphericalJoint::SphericalJoint(int i, const Body& bi, int j, const Body& bj, const Vec3& P_i, const Vec3& P_j)
+    : i_(i), j_(j), sPi_(local_point(bi, P_i)), sPj_(local_point(bj, P_j)) {}
+
 void SphericalJoint::phi(const State& s, Eigen::Ref<Eigen::VectorXd> out) const {
   out = s[j_].point(sPj_) - s[i_].point(sPi_);
 }

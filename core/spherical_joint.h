@@ -8,6 +8,8 @@ class SphericalJoint final : public Constraint {
  public:
   // P in global coordinates at the initial configuration
   SphericalJoint(int i, const Body& bi, int j, const Body& bj, const Vec3& P);
+  // P_i on body i and P_j on body j, each global at the initial configuration (an assembly makes them meet)
+  SphericalJoint(int i, const Body& bi, int j, const Body& bj, const Vec3& P_i, const Vec3& P_j);
   std::string_view type() const override { return "spherical"; }
   int rows() const override { return 3; }
   void phi(const State& s, Eigen::Ref<Eigen::VectorXd> out) const override;

@@ -87,13 +87,16 @@ std::vector<JointType> builtin_joint_types() {
                  return std::make_unique<core::GroundFixed>(*b, r.body_data(*b));
                }});
   t.push_back({"spherical", "point P of body_i and point P of body_j coincide (ball joint)",
-               {kBodyI, kBodyJ, KeySpec("point_m", KeyKind::kPoint, true, "m", "the joint centre P").in_frame_of("body_i")}, 3,
+               {kBodyI, kBodyJ, KeySpec("point_m", KeyKind::kPoint, true, "m", "the joint centre P").in_frame_of("body_i"),
+                KeySpec("point_i_m", KeyKind::kPoint, false, "m", "the joint centre on body_i where it is not P at the initial configuration (the bodies are then assembled, point_m stays on body_j)").in_frame_of("body_i")}, 3,
                {{"body_i", "a"}, {"body_j", "b"}, {"point_m", {0.02, 0.01, 0.15}}},
                [](ElementReader& r) -> std::unique_ptr<core::Constraint> {
                  std::optional<int> bi, bj;
                  const bool ok = two_bodies(r, bi, bj);
                  auto P = r.point("point_m");
+                 auto Pi = r.point("point_i_m");
                  if (!ok || !P) return nullptr;
+                 if (Pi) return std::make_unique<core::SphericalJoint>(*bi, r.body_data(*bi), *bj, r.body_data(*bj), *Pi, *P);
                  return std::make_unique<core::SphericalJoint>(*bi, r.body_data(*bi), *bj, r.body_data(*bj), *P);
                }});
   t.push_back({"revolute", "a spherical joint at P whose bodies also keep the axis in common (hinge)",

@@ -4,6 +4,7 @@
 #include <map>
 #include <numbers>
 
+#include "core/assembly.h"
 #include "runner/elements.h"
 
 namespace talus::runner {
@@ -23,7 +24,7 @@ std::optional<Model> build_model(const io::JsonDoc& doc, const json& model, Erro
   out.system = std::make_unique<core::System>();
   core::System& sys = *out.system;
   ObjectReader top(doc, model, Pointer(""), errors,
-                   {"name", "description", "gravity_m_s2", "observe", "bodies", "joints", "forces"});
+                   {"name", "description", "gravity_m_s2", "observe", "constraint_tolerance_m", "bodies", "joints", "forces"});
   if (!top.ok()) return std::nullopt;
   auto name = top.string("name");
   top.string("description", false);
@@ -155,18 +156,68 @@ std::optional<Model> build_model(const io::JsonDoc& doc, const json& model, Erro
   resolved["observe"] = bodies.empty() ? "" : bodies[static_cast<size_t>(out.observe)].name;
   if (errors.size() != errors_before) return std::nullopt;
 
-  // the assembled initial configuration must satisfy the constraints
+  if (sys.nc() > sys.nv())
+    errors.add(doc.where(Pointer("/joints")) + ": expected at most " + std::to_string(sys.nv()) + " constraint equations, got " + std::to_string(sys.nc()));
+  if (errors.size() != errors_before) return std::nullopt;
+
+  // the model's size (the extent of its centres of mass and lengths) scales the tolerances
+  Eigen::Vector3d lo = bodies[0].r0, hi = bodies[0].r0;
+  double longest = 0.0;
+  for (size_t k = 0; k < bodies.size(); ++k) {
+    lo = lo.cwiseMin(bodies[k].r0);
+    hi = hi.cwiseMax(bodies[k].r0);
+    if (rbodies[k].contains("length_m")) longest = std::max(longest, rbodies[k]["length_m"].get<double>());
+  }
+  const double size = std::max({(hi - lo).norm(), longest, 1e-3});
+  out.constraint_tolerance = top.number("constraint_tolerance_m", false, 0.0, kBig, true).value_or(1e-6 * size);
+  resolved["constraint_tolerance_m"] = out.constraint_tolerance;
+
+  // initial conditions that hold (core/assembly.h): positions assembled, velocities projected
   Eigen::VectorXd q, v, phi, gamma;
   Eigen::MatrixXd D;
   sys.initial_coordinates(q, v);
   core::State s;
   core::make_state(sys.nb(), q.data(), v.data(), 0.0, s);
   sys.assemble(s, phi, D, gamma);
-  if (phi.size() && phi.norm() > 1e-9)
-    errors.add(doc.where(Pointer("/joints")) + ": expected the initial configuration to satisfy the joints, got |Phi| = " + json(phi.norm()).dump());
-  if (sys.nc() > sys.nv())
-    errors.add(doc.where(Pointer("/joints")) + ": expected at most " + std::to_string(sys.nv()) + " constraint equations, got " + std::to_string(sys.nc()));
-  if (errors.size() != errors_before) return std::nullopt;
+  const double assemble_tol = 1e-12 * size;
+  json report = json::object();
+  bool changed = false;
+  if (phi.size() && phi.norm() > assemble_tol) {
+    const core::AssemblyResult a = core::assemble_positions(sys, q, assemble_tol);
+    if (!a.converged) {
+      // name the joints whose equations stay unsatisfied
+      core::State sa;
+      core::make_state(sys.nb(), q.data(), v.data(), 0.0, sa);
+      Eigen::VectorXd pa, ga;
+      Eigen::MatrixXd Da;
+      sys.assemble(sa, pa, Da, ga);
+      std::string names;
+      for (size_t c = 0; c < sys.constraints().size(); ++c) {
+        const int m = sys.constraints()[c]->rows();
+        if (pa.segment(sys.row_of(c), m).norm() > 1e3 * assemble_tol)
+          names += (names.empty() ? "" : ", ") + sys.constraints()[c]->name;
+      }
+      errors.add(doc.where(Pointer("/joints")) + ": expected an initial configuration that the joints allow, got none: |Phi| = " +
+                 json(a.phi_after).dump() + " after " + std::to_string(a.iterations) + " Newton steps, joints " + names);
+      return std::nullopt;
+    }
+    report["positions"] = {{"phi_before", a.phi_before}, {"phi_after", a.phi_after}, {"iterations", a.iterations}};
+    for (size_t k = 0; k < bodies.size(); ++k)
+      report["bodies"][bodies[k].name].update({{"moved_m", a.moved_m[k]}, {"turned_rad", a.turned_rad[k]}});
+    changed = true;
+  }
+  if (D.rows() && (D * v).norm() > 1e-12 * std::max(1.0, v.norm())) {
+    const core::ProjectionResult p = core::project_velocities(sys, q, v);
+    report["velocities"] = {{"Dv_before", p.dv_before}, {"Dv_after", p.dv_after}};
+    for (size_t k = 0; k < bodies.size(); ++k)
+      report["bodies"][bodies[k].name].update({{"velocity_change_m_s", p.dvel_m_s[k]}, {"angular_velocity_change_rad_s", p.domega_rad_s[k]}});
+    changed = true;
+  }
+  if (changed) {
+    sys.set_initial_coordinates(q, v);
+    out.initial_assembly = report;
+    resolved["initial_assembly"] = report;
+  }
   resolved["degrees_of_freedom"] = sys.nv() - sys.nc();
   out.resolved = std::move(resolved);
   return out;

@@ -61,6 +61,7 @@ json case_entry(const CaseSpec& c, const CaseResult& r, size_t index) {
             {"max_constraint_norm", r.max_constraint_norm}, {"energy_drift", r.energy_drift},
             {"euler_norm_drift", r.euler_norm_drift}, {"euler_norm_max_dev", r.euler_norm_max_dev}, {"rows", r.rows}};
   if (!r.ok) e["error"] = r.error;
+  if (!r.initial_assembly.is_null()) e["initial_assembly"] = r.initial_assembly;
   return e;
 }
 
@@ -170,6 +171,8 @@ RunSummary run_experiment(const Experiment& ex, const std::filesystem::path& dir
       results[i] = run_case(c, ex.model_doc, true, c.horizon_s, &progress[i]);
       std::lock_guard lock(log_mutex);
       const CaseResult& r = results[i];
+      if (!r.initial_assembly.is_null())
+        spdlog::warn("{}: the initial conditions did not hold and were corrected: {}", c.dir(), r.initial_assembly.dump());
       if (r.ok)
         spdlog::info("{}: {} s in {:.3f} s wall, {} RHS evaluations (+{} for Jacobians), {} steps, max |Phi| {:.2e}",
                      c.dir(), c.horizon_s, r.wall_s, r.counters.nfe, r.counters.nfe_ls, r.counters.nsteps,

@@ -1,6 +1,7 @@
 #include "runner/simulate.h"
 
 #include <charconv>
+#include <cstdio>
 #include <chrono>
 #include <cmath>
 #include <numbers>
@@ -50,6 +51,8 @@ CaseResult run_case(const CaseSpec& spec, const io::JsonDoc& model_doc, bool out
   sys.set_baumgarte(spec.baumgarte_alpha, spec.baumgarte_beta);
   sys.set_euler_stabilization(spec.euler_stabilization);
   res.model = model->resolved;
+  res.initial_assembly = model->initial_assembly;
+  res.constraint_tolerance = model->constraint_tolerance;
 
   const auto t0 = std::chrono::steady_clock::now();
   if (progress) { progress->horizon_s = horizon_s; progress->state = 1; }
@@ -160,6 +163,13 @@ CaseResult run_case(const CaseSpec& spec, const io::JsonDoc& model_doc, bool out
     }
     res.counters = integ->counters();
     res.ok = true;
+    if (res.max_constraint_norm > model->constraint_tolerance) {
+      res.ok = false;
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "the constraint norm reached %.3e m, above the tolerance %.3e m (constraint_tolerance_m)",
+                    res.max_constraint_norm, model->constraint_tolerance);
+      res.error = buf;
+    }
   } catch (const core::SolverError& e) {
     res.ok = false;
     res.error = e.what();

@@ -24,6 +24,8 @@ struct CaseResult {
   long rows = 0;
   std::string timeseries_csv, timeseries_sto, poses_csv;
   json model;
+  json initial_assembly;           // what the initial assembly changed per body (null: nothing)
+  double constraint_tolerance = 0.0;
 };
 
 // the columns of timeseries.csv, in order (docs/LAYOUT.md): t, the observed body's x..az, the

@@ -1,0 +1,95 @@
+// Initial conditions that hold: an initial velocity the joints forbid is projected onto D v = 0
+// (the run's max ‖Φ‖ stays below 1e-8, the change is reported per body), and a model whose joints
+// admit no assembly is refused with exit 65 naming the joints.
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "io/io.h"
+#include "runner/model.h"
+#include "runner/simulate.h"
+
+namespace talus::runner {
+namespace {
+
+namespace fs = std::filesystem;
+
+// a double pendulum of two rods on spherical joints hanging from a fixed base; the lower rod is
+// given a velocity along itself, which the joints forbid
+const char* kPendulum = R"({
+  "name": "double pendulum", "gravity_m_s2": [0, 0, -9.81], "observe": "rod2",
+  "bodies": [
+    {"name": "base", "mass_kg": 1, "inertia_kg_m2": [0.01, 0.01, 0.01], "position_m": [0, 0, 0], "euler_parameters": [1, 0, 0, 0]},
+    {"name": "rod1", "mass_kg": 1, "inertia_kg_m2": [0.0084, 0.0084, 0.0002], "position_m": [0.1, 0, -0.1],
+     "euler_parameters": [0.9238795325112867, 0, 0.3826834323650898, 0], "length_m": 0.2828},
+    {"name": "rod2", "mass_kg": 1, "inertia_kg_m2": [0.0084, 0.0084, 0.0002], "position_m": [0.3, 0, -0.2],
+     "euler_parameters": [1, 0, 0, 0], "length_m": 0.2, "velocity_m_s": [0.0, 0.5, -1.0]}],
+  "joints": [
+    {"name": "base_fixed", "type": "ground_fixed", "body": "base"},
+    {"name": "shoulder", "type": "spherical", "body_i": "rod1", "body_j": "base", "point_m": [0, 0, 0]},
+    {"name": "elbow", "type": "spherical", "body_i": "rod2", "body_j": "rod1", "point_m": [0.2, 0, -0.2]}],
+  "forces": [{"name": "gravity", "type": "gravity"}]
+})";
+
+TEST(InitialConditions, AForbiddenInitialVelocityIsProjectedAndReported) {
+  const io::JsonDoc doc = io::JsonDoc::parse(kPendulum, "pendulum.json");
+  CaseSpec c;
+  c.study = "ic";
+  c.id = "pendulum";
+  c.horizon_s = 1.0;
+  c.report_step_s = 0.01;
+  c.model = doc.root();
+  const CaseResult r = run_case(c, doc, true, 1.0);
+  ASSERT_TRUE(r.ok) << r.error;
+  EXPECT_LT(r.max_constraint_norm, 1e-8);
+  ASSERT_FALSE(r.initial_assembly.is_null());
+  const json& v = r.initial_assembly["velocities"];
+  EXPECT_GT(v["Dv_before"].get<double>(), 0.1);
+  EXPECT_LT(v["Dv_after"].get<double>(), 1e-12);
+  EXPECT_GT(r.initial_assembly["bodies"]["rod2"]["velocity_change_m_s"].get<double>(), 0.1);
+  EXPECT_LT(r.initial_assembly["bodies"]["base"]["velocity_change_m_s"].get<double>(), 1e-12);  // the fixed base stays
+  EXPECT_TRUE(r.model.contains("initial_assembly"));
+}
+
+TEST(InitialConditions, APositionMismatchIsAssembled) {
+  json m = json::parse(kPendulum);
+  m["joints"][2]["point_i_m"] = {0.21, 0.01, -0.19};  // the elbow on rod2 is 17 mm away from rod1's
+  m["bodies"][2].erase("velocity_m_s");
+  const io::JsonDoc doc = io::JsonDoc::parse(m.dump(), "pendulum.json");
+  Errors errors;
+  auto model = build_model(doc, doc.root(), errors);
+  ASSERT_TRUE(model);
+  const json& a = model->initial_assembly;
+  EXPECT_GT(a["positions"]["phi_before"].get<double>(), 0.01);
+  EXPECT_LT(a["positions"]["phi_after"].get<double>(), 1e-12);
+  EXPECT_GT(a["bodies"]["rod2"]["moved_m"].get<double>(), 0.001);
+  EXPECT_LT(a["bodies"]["base"]["moved_m"].get<double>(), 1e-12);
+}
+
+TEST(InitialConditions, NoAssemblyExitsWith65NamingTheJoints) {
+  json m = json::parse(kPendulum);
+  // the shoulder's two ends 0.5 m apart on two fixed bodies: no assembly exists
+  m["joints"].push_back({{"name", "rod1_fixed"}, {"type", "ground_fixed"}, {"body", "rod1"}});
+  m["joints"][1]["point_i_m"] = {0.5, 0, 0};
+  const fs::path dir = fs::temp_directory_path() / ("talus-ic-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  std::ofstream(dir / "model.json") << m.dump(2);
+  std::ofstream(dir / "exp.json") << R"({"name": "ic", "model": "model.json", "defaults": {"horizon_s": 0.1, "report_step_s": 0.01},
+    "studies": [{"id": "s", "title": "s", "cases": [{"id": "c", "label": "c"}]}]})";
+  const std::string cmd = std::string(TALUS_BINARY) + " run " + (dir / "exp.json").string() + " --out " +
+                          (dir / "out").string() + " --no-render --no-cost > " + (dir / "log.txt").string() + " 2>&1";
+  const int rc = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFEXITED(rc));
+  EXPECT_EQ(WEXITSTATUS(rc), 65);
+  const std::string log = io::read_file(dir / "log.txt");
+  EXPECT_NE(log.find("model.json"), std::string::npos) << log;
+  EXPECT_NE(log.find("shoulder"), std::string::npos) << log;
+  EXPECT_NE(log.find("no"), std::string::npos) << log;
+  EXPECT_FALSE(fs::exists(dir / "out"));
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace talus::runner
