@@ -33,6 +33,12 @@ add_compile_definitions(TALUS_VERSION="${PROJECT_VERSION}")
 configure_file(${PROJECT_SOURCE_DIR}/scripts/talus_source_dir.h.in ${PROJECT_BINARY_DIR}/generated/talus_source_dir.h @ONLY)
 include_directories(${PROJECT_BINARY_DIR}/generated)
 
+# the data folder of the build tree (io/data_dir.h): build/share/talus links to the sources' data
+file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/share/talus)
+foreach(d experiments assets)
+  file(CREATE_LINK ${PROJECT_SOURCE_DIR}/${d} ${PROJECT_BINARY_DIR}/share/talus/${d} SYMBOLIC)
+endforeach()
+
 add_subdirectory(core)
 add_subdirectory(io)
 add_subdirectory(runner)
@@ -50,3 +56,8 @@ endif()
 if(TALUS_FUZZ)
   add_subdirectory(fuzz)
 endif()
+
+# cmake --install build --prefix P: P/bin/talus and its data under P/share/talus (io/data_dir.h)
+install(TARGETS talus RUNTIME DESTINATION bin)
+install(DIRECTORY experiments assets DESTINATION share/talus)
+install(FILES README.md NOTICE DESTINATION share/talus OPTIONAL)

@@ -1,6 +1,5 @@
 // talus run / verify: simulate an experiment set into a staged folder, render it, report it,
 // and only then put it in place (docs/LAYOUT.md, README "Nothing lost").
-#include "talus_source_dir.h"
 #include <algorithm>
 #include <cstdio>
 #include <sstream>
@@ -17,6 +16,7 @@
 #include "render/render.h"
 #include "reports/report.h"
 #include "runner/merge.h"
+#include "io/data_dir.h"
 #include "runner/run.h"
 
 namespace talus::app {
@@ -27,7 +27,7 @@ namespace {
 
 fs::path default_experiment() {
   if (fs::exists("experiments/paper.json")) return "experiments/paper.json";
-  return fs::path(TALUS_SOURCE_DIR) / "experiments" / "paper.json";
+  return io::data_dir() / "experiments" / "paper.json";
 }
 
 // the log of a run, kept in memory and written with a checked write into the run folder (a full

@@ -1,10 +1,10 @@
-#include "talus_source_dir.h"
 #include "render/settings.h"
 
 #include <algorithm>
 #include <cmath>
 #include <set>
 
+#include "io/data_dir.h"
 #include "io/errors.h"
 #include "render/render.h"
 #include "render/mesh.h"
@@ -47,7 +47,7 @@ struct Ctx {
 
 }  // namespace
 
-std::filesystem::path default_placement() { return std::filesystem::path(TALUS_SOURCE_DIR) / "assets/meshes/placement.json"; }
+std::filesystem::path default_placement() { return io::data_dir() / "assets/meshes/placement.json"; }
 
 RenderSettings parse_settings(const nlohmann::json& j, const std::string& file) {
   RenderSettings s;
@@ -87,7 +87,7 @@ RenderSettings parse_settings(const nlohmann::json& j, const std::string& file) 
   if (j.contains("placement")) {
     if (!j["placement"].is_string() || j["placement"].get<std::string>().empty()) c.fail("/placement", "a path to a placement.json", j["placement"]);
     s.placement = j["placement"].get<std::string>();
-    if (s.placement.is_relative()) s.placement = std::filesystem::path(TALUS_SOURCE_DIR) / s.placement;
+    if (s.placement.is_relative()) s.placement = io::data_dir() / s.placement;
   }
   if (j.contains("video")) {
     const auto& v = j["video"];

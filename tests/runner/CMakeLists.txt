@@ -5,3 +5,9 @@ target_compile_definitions(talus_runner_tests PRIVATE TALUS_TEST_SOURCE_DIR="${P
                            TALUS_BINARY="$<TARGET_FILE:talus>")
 add_dependencies(talus_runner_tests talus)
 gtest_discover_tests(talus_runner_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+
+# cmake --install, then the installed talus runs from anywhere (README "Install")
+add_test(NAME runner.install_runs_from_anywhere
+         COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DSRC=${PROJECT_SOURCE_DIR}
+                 -DOUT=${CMAKE_CURRENT_BINARY_DIR}/install-test -P ${CMAKE_CURRENT_SOURCE_DIR}/install.cmake)
+set_tests_properties(runner.install_runs_from_anywhere PROPERTIES TIMEOUT 600)

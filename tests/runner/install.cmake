@@ -1,0 +1,31 @@
+# ctest driver: `cmake --install` into a scratch prefix, then the installed talus runs and renders
+# the regression experiment from a folder outside the source and build trees, and the installed
+# binary holds no path of the source tree.
+# -DBUILD=<build dir> -DSRC=<source dir> -DOUT=<scratch folder>
+cmake_minimum_required(VERSION 3.20)
+file(REMOVE_RECURSE "${OUT}")
+file(MAKE_DIRECTORY "${OUT}/elsewhere")
+execute_process(COMMAND ${CMAKE_COMMAND} --install "${BUILD}" --prefix "${OUT}/prefix" RESULT_VARIABLE rc OUTPUT_QUIET)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "cmake --install ${BUILD} --prefix ${OUT}/prefix exited with ${rc}")
+endif()
+foreach(f bin/talus share/talus/experiments/paper.json share/talus/experiments/models/foot_leg.json
+          share/talus/assets/meshes/placement.json)
+  if(NOT EXISTS "${OUT}/prefix/${f}")
+    message(FATAL_ERROR "not installed: ${f}")
+  endif()
+endforeach()
+file(STRINGS "${OUT}/prefix/bin/talus" hits REGEX "${SRC}")
+if(hits)
+  message(FATAL_ERROR "the installed talus holds the source path ${SRC}: ${hits}")
+endif()
+execute_process(COMMAND "${OUT}/prefix/bin/talus" run "${OUT}/prefix/share/talus/experiments/regression.json"
+                        --out run --no-video --log-level warn
+                WORKING_DIRECTORY "${OUT}/elsewhere" RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "the installed talus run exited with ${rc}")
+endif()
+if(NOT EXISTS "${OUT}/elsewhere/run/manifest.json" OR NOT EXISTS "${OUT}/elsewhere/run/free-motion/modified/frames/oblique-t0.250.png")
+  message(FATAL_ERROR "the installed talus wrote no complete run")
+endif()
+message(STATUS "installed into ${OUT}/prefix; the installed talus ran and rendered from ${OUT}/elsewhere")
