@@ -91,5 +91,33 @@ TEST(InitialConditions, NoAssemblyExitsWith65NamingTheJoints) {
   fs::remove_all(dir);
 }
 
+TEST(InitialConditions, AConstraintNormAboveTheFilesToleranceFailsTheCaseWithExit2) {
+  json m = json::parse(kPendulum);
+  m["constraint_tolerance_m"] = 1e-17;  // below what the integration holds
+  const fs::path dir = fs::temp_directory_path() / ("talus-tol-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  std::ofstream(dir / "model.json") << m.dump(2);
+  std::ofstream(dir / "exp.json") << R"({"name": "tol", "model": "model.json", "defaults": {"horizon_s": 0.2, "report_step_s": 0.01},
+    "studies": [{"id": "s", "title": "s", "cases": [{"id": "c", "label": "c"}]}]})";
+  const std::string cmd = std::string(TALUS_BINARY) + " run " + (dir / "exp.json").string() + " --out " +
+                          (dir / "out").string() + " --no-render --no-cost > " + (dir / "log.txt").string() + " 2>&1";
+  const int rc = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFEXITED(rc));
+  EXPECT_EQ(WEXITSTATUS(rc), 2) << io::read_file(dir / "log.txt");
+  const json manifest = json::parse(io::read_file(dir / "out/manifest.json"));
+  ASSERT_EQ(manifest["cases"].size(), 1u);
+  EXPECT_EQ(manifest["cases"][0]["status"], "failed");
+  EXPECT_NE(manifest["cases"][0]["error"].get<std::string>().find("constraint_tolerance_m"), std::string::npos);
+  // the default tolerance (1e-6 of the model's size) lets the same model run
+  m.erase("constraint_tolerance_m");
+  const io::JsonDoc doc = io::JsonDoc::parse(m.dump(), "pendulum.json");
+  Errors errors;
+  auto model = build_model(doc, doc.root(), errors);
+  ASSERT_TRUE(model);
+  EXPECT_GT(model->constraint_tolerance, 1e-7);
+  EXPECT_LT(model->constraint_tolerance, 1e-6);
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace talus::runner
