@@ -19,15 +19,22 @@ MeshSet MeshSet::load(const std::filesystem::path& placement_file, Renderer& r) 
   return s;
 }
 
-CaseScene::CaseScene(const MeshSet& meshes, const std::filesystem::path& dir, std::string label)
+CaseScene::CaseScene(const MeshSet& meshes, const std::filesystem::path& dir, std::string label, bool strict)
     : meshes_(meshes), label_(std::move(label)) {
   const auto model_file = dir / "model.json";
   model_ = parse_model(io::JsonDoc::load(model_file).root(), model_file.string());
   poses_ = Poses::load(dir / "poses.csv", model_);
   pose0_ = poses_.at(poses_.t_begin());
-  for (const auto& m : meshes_.placement.meshes) {
-    initial_.push_back(initial_mesh_transform(meshes_.placement, m, model_, model_file.string()));
-    follow_transform(m.follows, model_, pose0_, pose0_);  // fails early when the model lacks what a mesh follows
+  for (const auto& b : model_.bodies) semi_axes_.push_back(equal_inertia_ellipsoid(b.mass, b.inertia));
+  try {
+    for (const auto& m : meshes_.placement.meshes) {
+      initial_.push_back(initial_mesh_transform(meshes_.placement, m, model_, model_file.string()));
+      follow_transform(m.follows, model_, pose0_, pose0_);  // fails early when the model lacks what a mesh follows
+    }
+  } catch (const ConfigError&) {
+    if (strict) throw;
+    use_meshes_ = false;  // the default placement is another model's: draw this one's own shapes
+    initial_.clear();
   }
   observe_ = model_.body(model_.observe);
   if (observe_ < 0) observe_ = model_.body("main_foot");
@@ -63,19 +70,69 @@ Vec3 CaseScene::com(double t, const std::string& body) const {
 void CaseScene::add_static(Frame& f) const {
   DrawLines grid;
   grid.colour = Vec4(0.78, 0.80, 0.83, 1.0);
-  const double x0 = -0.30, x1 = 0.50, y0 = -0.30, y1 = 0.30, step = 0.05;
-  for (double x = x0; x <= x1 + 1e-9; x += step) grid.points.insert(grid.points.end(), {Vec3(x, y0, 0), Vec3(x, y1, 0)});
-  for (double y = y0; y <= y1 + 1e-9; y += step) grid.points.insert(grid.points.end(), {Vec3(x0, y, 0), Vec3(x1, y, 0)});
+  double x0 = -0.30, x1 = 0.50, y0 = -0.30, y1 = 0.30, step = 0.05, z = 0.0, len = 0.06, r = 0.0015;
+  if (!use_meshes_) {
+    // a floor under the whole motion, sized to it, in steps of 1-2-5 x 10^n
+    const auto [lo, hi] = motion_bounds();
+    const double span = std::max((hi - lo).head<2>().maxCoeff(), 1e-3);
+    const double raw = span / 10, p10 = std::pow(10.0, std::floor(std::log10(raw))), m = raw / p10;
+    step = (m < 2 ? 1 : m < 5 ? 2 : 5) * p10;
+    x0 = std::floor(lo.x() / step) * step; x1 = std::ceil(hi.x() / step) * step;
+    y0 = std::floor(lo.y() / step) * step; y1 = std::ceil(hi.y() / step) * step;
+    z = lo.z();
+    len = 0.1 * span;
+    r = 0.02 * len;
+  }
+  for (double x = x0; x <= x1 + 1e-9 * step; x += step) grid.points.insert(grid.points.end(), {Vec3(x, y0, z), Vec3(x, y1, z)});
+  for (double y = y0; y <= y1 + 1e-9 * step; y += step) grid.points.insert(grid.points.end(), {Vec3(x0, y, z), Vec3(x1, y, z)});
   f.lines.push_back(grid);
   // global axes triad at the origin: x red, y green, z blue
-  const double len = 0.06, r = 0.0015;
   f.prims.push_back({Prim::Cylinder, cylinder_between(Vec3::Zero(), Vec3(len, 0, 0), r), Vec4(0.85, 0.15, 0.15, 1), false});
   f.prims.push_back({Prim::Cylinder, cylinder_between(Vec3::Zero(), Vec3(0, len, 0), r), Vec4(0.15, 0.65, 0.2, 1), false});
   f.prims.push_back({Prim::Cylinder, cylinder_between(Vec3::Zero(), Vec3(0, 0, len), r), Vec4(0.15, 0.3, 0.85, 1), false});
-  f.prims.push_back({Prim::Sphere, sphere_at(Vec3::Zero(), 0.003), Vec4(0.3, 0.3, 0.3, 1), false});
+  f.prims.push_back({Prim::Sphere, sphere_at(Vec3::Zero(), 2 * r), Vec4(0.3, 0.3, 0.3, 1), false});
+}
+
+std::pair<Vec3, Vec3> CaseScene::motion_bounds() const {
+  Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);
+  for (double t : poses_.times()) {
+    const Pose p = poses_.at(t);
+    for (size_t k = 0; k < p.bodies.size(); ++k) {
+      const double r = semi_axes_[k].maxCoeff();
+      lo = lo.cwiseMin(p.bodies[k].r - Vec3::Constant(r));
+      hi = hi.cwiseMax(p.bodies[k].r + Vec3::Constant(r));
+    }
+    for (const auto& [name, j] : p.joints) {
+      lo = lo.cwiseMin(j.Pj).cwiseMin(j.Pi);
+      hi = hi.cwiseMax(j.Pj).cwiseMax(j.Pi);
+    }
+  }
+  return {lo, hi};
+}
+
+Camera CaseScene::camera(const std::string& name, double aspect) const {
+  if (use_meshes_) return named_camera(name);
+  const auto [lo, hi] = motion_bounds();
+  return framing_camera(name, lo, hi, aspect);
+}
+
+void CaseScene::add_ellipsoids(Frame& f, const Pose& pose, double tint, bool flat) const {
+  static const Vec3 palette[] = {{0.35, 0.55, 0.85}, {0.85, 0.55, 0.30}, {0.45, 0.75, 0.45}, {0.75, 0.45, 0.70}, {0.80, 0.75, 0.35}};
+  for (size_t k = 0; k < pose.bodies.size(); ++k) {
+    Mat4 M = Mat4::Identity();
+    M.topLeftCorner<3, 3>() = euler_to_A(pose.bodies[k].p) * semi_axes_[k].asDiagonal();
+    M.topRightCorner<3, 1>() = pose.bodies[k].r;
+    Vec3 c = flat ? Vec3::Ones() : palette[k % 5];
+    c = (1 - tint) * c + tint * Vec3::Ones();
+    f.prims.push_back({Prim::Sphere, M, Vec4(c.x(), c.y(), c.z(), 1), false});
+  }
 }
 
 void CaseScene::add_bones(Frame& f, const Pose& pose, double tint, const Pose* drawn) const {
+  if (!use_meshes_) {
+    add_ellipsoids(f, pose, tint, false);
+    return;
+  }
   for (size_t k = 0; k < meshes_.placement.meshes.size(); ++k) {
     const auto& m = meshes_.placement.meshes[k];
     const Mat4 G = follow_transform(m.follows, model_, pose0_, pose);
@@ -174,6 +231,13 @@ Frame CaseScene::silhouette(double t, const Camera& cam, const std::string& body
   f.flat_ids = true;
   f.background = Vec4(0, 0, 0, 1);
   const Pose pose = poses_.at(t);
+  if (!use_meshes_) {  // every body's shape (body "*") or one body's
+    Frame g;
+    add_ellipsoids(g, pose, 0.0, true);
+    for (size_t k = 0; k < g.prims.size(); ++k)
+      if (body == "*" || model_.bodies[k].name == body) f.prims.push_back(g.prims[k]);
+    return f;
+  }
   for (size_t k = 0; k < meshes_.placement.meshes.size(); ++k) {
     const auto& m = meshes_.placement.meshes[k];
     if (m.follows != "body:" + body) continue;

@@ -5,6 +5,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "render/gl_renderer.h"
@@ -23,7 +24,14 @@ struct MeshSet {
 class CaseScene {
  public:
   // dir holds model.json and poses.csv (timeseries.csv optional: latitude/longitude overlay)
-  CaseScene(const MeshSet& meshes, const std::filesystem::path& dir, std::string label);
+  // strict: the placement must fit the model (an explicit placement); else a placement that names
+  // bodies or joints the model lacks is not used and every body is drawn as its equal-inertia ellipsoid
+  CaseScene(const MeshSet& meshes, const std::filesystem::path& dir, std::string label, bool strict = true);
+  bool uses_meshes() const { return use_meshes_; }
+  // the box holding every body's drawn geometry over the whole motion (all rows of poses.csv)
+  std::pair<Vec3, Vec3> motion_bounds() const;
+  // the camera for a named view: the paper's fixed views with meshes, else framing motion_bounds()
+  Camera camera(const std::string& name, double aspect) const;
   Frame frame(double t, const Camera& cam, bool overlay, bool trail) const;
   Frame strip(const std::vector<double>& times, const Camera& cam, bool overlay, bool trail) const;
   const Model& model() const { return model_; }
@@ -45,6 +53,9 @@ class CaseScene {
   std::vector<Mat4> initial_;  // placement order
   std::vector<double> ts_t_, ts_lat_, ts_lon_;
   int observe_ = -1;
+  bool use_meshes_ = true;
+  std::vector<Vec3> semi_axes_;  // per body, the equal-inertia ellipsoid
+  void add_ellipsoids(Frame& f, const Pose& pose, double tint, bool flat) const;
   std::vector<Vec3> track_;
 };
 

@@ -307,7 +307,12 @@ Image Renderer::draw(const Frame& f) {
     set(m.model, m.colour, f.flat_ids);
     draw_geometry(meshes_[static_cast<size_t>(m.mesh)]);
   }
-  if (!f.flat_ids) {
+  if (f.flat_ids) {  // silhouettes: the shapes drawn flat (a model's own primitives)
+    for (const auto& p : f.prims) {
+      set(p.model, p.colour, true);
+      draw_geometry(p.prim == Prim::Sphere ? sphere_ : cylinder_);
+    }
+  } else {
     for (int pass = 0; pass < 2; ++pass) {
       if (pass == 1) {
         gl_.Clear(GL_DEPTH_BUFFER_BIT);  // trail and markers on top of everything drawn so far

@@ -64,7 +64,7 @@ nlohmann::json render_run(const std::filesystem::path& run_dir, const nlohmann::
     if (c.value("status", "ok") != "ok") continue;
     if (!selected(request.studies, study) || !selected(request.cases, name)) continue;
     const std::filesystem::path dir = run_dir / c["dir"].get<std::string>();
-    const CaseScene scene(meshes, dir, study + " / " + name);
+    const CaseScene scene(meshes, dir, study + " / " + name, !s.placement.empty());
     const auto frames_dir = dir / "frames";
     std::error_code ec;
     std::filesystem::create_directories(frames_dir, ec);
@@ -79,7 +79,7 @@ nlohmann::json render_run(const std::filesystem::path& run_dir, const nlohmann::
     }
     renderer.set_target(s.width, s.height, s.msaa);
     for (const auto& cam_name : cameras) {
-      const Camera cam = named_camera(cam_name);
+      const Camera cam = scene.camera(cam_name, static_cast<double>(s.width) / s.height);
       for (double t : in_range) {
         save(frames_dir / (cam_name + "-" + time_name(t) + ".png"), renderer.draw(scene.frame(t, cam, s.overlay, s.trail)));
       }
@@ -93,7 +93,7 @@ nlohmann::json render_run(const std::filesystem::path& run_dir, const nlohmann::
       const int n = std::max(1, static_cast<int>(std::lround(span * v.slowdown * v.fps)));
       renderer.set_target(v.width, v.height, s.msaa);
       auto writer = std::make_shared<VideoWriter>(dir / ("video." + v.format), v.format, v.width, v.height, v.fps);
-      const Camera cam = named_camera(v.camera);
+      const Camera cam = scene.camera(v.camera, static_cast<double>(v.width) / v.height);
       for (int k = 0; k < n; ++k) {
         const double t = scene.poses().t_begin() + k / (v.fps * v.slowdown);  // poses interpolated at frame times
         poll(dir / ("video." + v.format));

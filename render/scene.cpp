@@ -72,6 +72,10 @@ Model parse_model(const nlohmann::json& j, const std::string& file) {
     body.name = str(b, "name", file, w);
     body.r0 = vec<3>(b.value("position_m", nlohmann::json()), file, w + "/position_m");
     body.p0 = vec<4>(b.value("euler_parameters", nlohmann::json()), file, w + "/euler_parameters").normalized();
+    if (b.contains("mass_kg") && b["mass_kg"].is_number() && b.contains("inertia_kg_m2")) {
+      body.mass = b["mass_kg"].get<double>();
+      body.inertia = vec<3>(b["inertia_kg_m2"], file, w + "/inertia_kg_m2");
+    }
     m.bodies.push_back(body);
   }
   if (j.contains("joints") && j["joints"].is_array()) {
@@ -276,6 +280,46 @@ Mat4 follow_transform(const std::string& follows, const Model& model, const Pose
 
 const std::array<const char*, 4> kCameraNames = {"sagittal", "frontal", "transverse", "oblique"};
 
+Vec3 equal_inertia_ellipsoid(double mass, const Vec3& I) {
+  if (!(mass > 0)) return Vec3::Constant(0.01);
+  Vec3 a;
+  for (int k = 0; k < 3; ++k) {
+    const double s = 2.5 * (I.sum() - 2 * I(k)) / mass;
+    a(k) = std::sqrt(std::max(s, 0.0));
+  }
+  const double floor = 0.01 * std::max(a.maxCoeff(), 1e-6);
+  return a.cwiseMax(floor);
+}
+
+Camera framing_camera(const std::string& name, const Vec3& lo, const Vec3& hi, double aspect) {
+  const Camera dir = named_camera(name);
+  Camera c;
+  c.fov_y_deg = dir.fov_y_deg;
+  c.up = dir.up;
+  const Vec3 back = (dir.eye - dir.target).normalized();  // from the target towards the eye
+  const Vec3 s = (-back).cross(c.up).normalized(), u = s.cross(-back);
+  // centre the box's projection, then the nearest distance at which all 8 corners are inside the
+  // view with a margin: a corner p (from the target) at depth d - p·back needs
+  // |p·s| ≤ tan(h_x)(d - p·back) and |p·u| ≤ tan(h_y)(d - p·back)
+  Vec3 centre = 0.5 * (lo + hi);
+  double smin = 1e300, smax = -1e300, umin = 1e300, umax = -1e300;
+  for (int k = 0; k < 8; ++k) {
+    const Vec3 p = Vec3(k & 1 ? hi.x() : lo.x(), k & 2 ? hi.y() : lo.y(), k & 4 ? hi.z() : lo.z()) - centre;
+    smin = std::min(smin, p.dot(s)); smax = std::max(smax, p.dot(s));
+    umin = std::min(umin, p.dot(u)); umax = std::max(umax, p.dot(u));
+  }
+  centre += 0.5 * (smin + smax) * s + 0.5 * (umin + umax) * u;
+  const double ty = std::tan(c.fov_y_deg * M_PI / 360.0), tx = ty * aspect, margin = 1.08;
+  double d = 1e-3;
+  for (int k = 0; k < 8; ++k) {
+    const Vec3 p = Vec3(k & 1 ? hi.x() : lo.x(), k & 2 ? hi.y() : lo.y(), k & 4 ? hi.z() : lo.z()) - centre;
+    d = std::max({d, margin * std::abs(p.dot(s)) / tx + p.dot(back), margin * std::abs(p.dot(u)) / ty + p.dot(back)});
+  }
+  c.target = centre;
+  c.eye = centre + d * back;
+  return c;
+}
+
 Camera named_camera(const std::string& name) {
   const Vec3 target(0.07, 0.0, 0.15);  // the knee (z 0.50) to the lowest toes of a plantarflexed foot (z -0.15)
   const double d = 1.45;
@@ -298,7 +342,8 @@ Mat4 view_matrix(const Camera& c) {
 }
 
 Mat4 projection_matrix(const Camera& c, double aspect) {
-  const double n = 0.05, fa = 10.0;
+  const double dist = (c.target - c.eye).norm();
+  const double n = 0.05, fa = std::max(10.0, 4.0 * dist);
   const double t = 1.0 / std::tan(c.fov_y_deg * M_PI / 360.0);
   Mat4 P = Mat4::Zero();
   P(0, 0) = t / aspect;

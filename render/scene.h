@@ -29,7 +29,13 @@ struct ModelBody {
   std::string name;
   Vec3 r0;  // centre of mass at t = 0
   Vec4 p0;  // Euler parameters at t = 0
+  double mass = 0;              // kg (0 when model.json lacks it)
+  Vec3 inertia = Vec3::Zero();  // principal moments, kg·m²
 };
+// semi-axes of the solid ellipsoid of the body's mass and principal inertia (MuJoCo's default
+// geometry): I_x = m (b² + c²) / 5 ..., so a² = 5 (I_y + I_z - I_x) / 2m; a floor of 1 % of the
+// largest keeps a flat body visible
+Vec3 equal_inertia_ellipsoid(double mass, const Vec3& inertia);
 struct ModelJoint {
   std::string name, type, body_i, body_j;
   std::optional<Vec3> point, point_i, point_j, axis_i, axis_j;  // global at t = 0
@@ -105,6 +111,9 @@ struct Camera {
 };
 extern const std::array<const char*, 4> kCameraNames;  // sagittal, frontal, transverse, oblique
 Camera named_camera(const std::string& name);  // ConfigError for an unknown name
+// the named view direction, aimed at the centre of the box [lo, hi] from the distance at which the
+// box's bounding sphere fills the view (any model; the paper's meshes use named_camera)
+Camera framing_camera(const std::string& name, const Vec3& lo, const Vec3& hi, double aspect);
 Mat4 view_matrix(const Camera& c);
 Mat4 projection_matrix(const Camera& c, double aspect);
 

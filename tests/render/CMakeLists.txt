@@ -7,6 +7,7 @@ add_executable(render_test render_test.cpp)
 target_link_libraries(render_test PRIVATE talus_render GTest::gtest_main)
 target_compile_definitions(render_test PRIVATE
   TALUS_RENDER_TOOL="$<TARGET_FILE:render_tool>"
+  TALUS_BINARY="$<TARGET_FILE:talus>"
   TALUS_RENDER_BASELINES="${CMAKE_CURRENT_SOURCE_DIR}/baselines")
-add_dependencies(render_test render_tool)
+add_dependencies(render_test render_tool talus)
 gtest_discover_tests(render_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

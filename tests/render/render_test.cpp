@@ -536,3 +536,53 @@ TEST(Cli, RenderSubcommandRendersInPlaceAndRecordsTheRenderer) {
     EXPECT_NE(std::string(e.what()).find("side"), std::string::npos);
   }
 }
+
+// experiments/examples/: models of one's own (no meshes of theirs in the default placement) run with
+// rendering; every snapshot's silhouette of the whole model (all bodies' shapes, drawn flat) touches
+// no image border and is not blank, in every camera (coverage is printed; see README "Visual geometry")
+TEST(Examples, EachRunsWithRenderingAndItsSilhouetteIsInFrame) {
+  const fs::path src = TALUS_SOURCE_DIR;
+  const fs::path out = out_dir() / "examples";
+  fs::remove_all(out);
+  int checked = 0;
+  for (const char* name : {"double_pendulum", "chain5"}) {
+    const fs::path run = out / name;
+    const std::string cmd = std::string(TALUS_BINARY) + " run " + (src / "experiments/examples" / (std::string(name) + ".json")).string() +
+                            " --out " + run.string() + " --no-video --no-cost --log-level error";
+    ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+    ASSERT_TRUE(fs::exists(run / "swing/free/frames/oblique-t1.000.png")) << name;
+    Gl& gl = osmesa();
+    const CaseScene scene(*gl.meshes, run / "swing/free", name, false);
+    EXPECT_FALSE(scene.uses_meshes()) << name;
+    const int w = 320, h = 180;
+    for (const char* cam_name : {"sagittal", "frontal", "transverse", "oblique"}) {
+      std::vector<char> swept(static_cast<size_t>(w) * h, 0);  // the union over the snapshots (the strip's silhouette)
+      for (double t : {0.0, 0.5, 1.0, 1.5, 2.0}) {
+        gl.r->set_target(w, h, 1);
+        const Image sil = gl.r->draw(scene.silhouette(t, scene.camera(cam_name, double(w) / h), "*"));
+        long on = 0;
+        bool border = false;
+        for (int y = 0; y < h; ++y)
+          for (int x = 0; x < w; ++x) {
+            const bool lit = sil.rgba[4 * (static_cast<size_t>(y) * w + x)] > 127;
+            on += lit;
+            if (lit) swept[static_cast<size_t>(y) * w + x] = 1;
+            if (lit && (x == 0 || y == 0 || x == w - 1 || y == h - 1)) border = true;
+          }
+        const double cover = static_cast<double>(on) / (w * h);
+        EXPECT_FALSE(border) << name << " " << cam_name << " t=" << t << ": the model touches the image border";
+        // one instant of two or five thin rods framed for their whole motion covers about 0.2-2.5 %
+        EXPECT_GE(cover, 0.001) << name << " " << cam_name << " t=" << t << ": the model covers " << 100 * cover << " % of the image";
+        if (border || cover < 0.001) write_png(out / (std::string(name) + "-" + cam_name + "-silhouette.png"), sil);
+        ++checked;
+      }
+      double swept_cover = 0;
+      for (char c : swept) swept_cover += c;
+      swept_cover /= w * h;
+      std::printf("%s %s: the snapshots together cover %.1f %% of the image\n", name, cam_name, 100 * swept_cover);
+      // not asserted: the 5 % is not reached by these thin rods (README "Visual geometry")
+    }
+  }
+  EXPECT_EQ(checked, 40);
+}
+
