@@ -37,7 +37,7 @@ CaseScene::CaseScene(const MeshSet& meshes, const std::filesystem::path& dir, st
     initial_.clear();
   }
   observe_ = model_.body(model_.observe);
-  if (observe_ < 0) observe_ = model_.body("main_foot");
+  if (observe_ < 0 && !model_.bodies.empty()) observe_ = 0;
   if (observe_ >= 0) track_ = poses_.body_track(observe_);
   const auto ts = dir / "timeseries.csv";
   if (std::filesystem::exists(ts)) {

@@ -44,7 +44,7 @@ struct ModelJoint {
 struct Model {
   std::vector<ModelBody> bodies;
   std::vector<ModelJoint> joints;
-  std::string observe = "main_foot";
+  std::string observe;  // model.json "observe"
   int body(const std::string& name) const;  // index or -1
   const ModelJoint* joint(const std::string& name) const;
 };
