@@ -101,14 +101,19 @@ std::vector<JointType> builtin_joint_types() {
                }});
   t.push_back({"revolute", "a spherical joint at P whose bodies also keep the axis in common (hinge)",
                {kBodyI, kBodyJ, KeySpec("point_m", KeyKind::kPoint, true, "m", "a point P of the axis").in_frame_of("body_i"),
-                KeySpec("axis", KeyKind::kAxis, true, "", "the hinge axis").in_frame_of("body_i")}, 1,
+                KeySpec("axis", KeyKind::kAxis, true, "", "the hinge axis").in_frame_of("body_i"),
+                KeySpec("initial_angle_deg", KeyKind::kNumber, false, "deg", "body_i (and what hangs on it) turned by this angle about the axis from where the file puts it", -360.0, 360.0),
+                KeySpec("initial_rate_rad_s", KeyKind::kNumber, false, "rad/s", "initial rate of body_i relative to body_j about the axis", -1e4, 1e4)}, 1,
                {{"body_i", "a"}, {"body_j", "b"}, {"point_m", {0.02, 0.01, 0.15}}, {"axis", {0.0, 1.0, 0.0}}},
                [](ElementReader& r) -> std::unique_ptr<core::Constraint> {
                  std::optional<int> bi, bj;
                  const bool ok = two_bodies(r, bi, bj);
                  auto P = r.point("point_m");
                  auto a = r.axis("axis");
+                 const double angle = r.has("initial_angle_deg") ? r.number("initial_angle_deg").value_or(0.0) : 0.0;
+                 const double rate = r.has("initial_rate_rad_s") ? r.number("initial_rate_rad_s").value_or(0.0) : 0.0;
                  if (!ok || !P || !a) return nullptr;
+                 if (angle != 0.0 || rate != 0.0) r.initial_turn({*bi, *bj, *a, *P, angle * kDeg, rate});
                  return std::make_unique<core::RevoluteJoint>(*bi, r.body_data(*bi), *bj, r.body_data(*bj), *P, *a);
                }});
   t.push_back({"constant_angle", "the rotation of body_i relative to body_j about the axis keeps its initial value",

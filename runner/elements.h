@@ -91,6 +91,15 @@ class ElementReader {
   const std::vector<core::Body>& bodies() const { return bodies_; }
   const std::optional<Eigen::Vector3d>& gravity() const { return gravity_; }
   ObjectReader& raw() { return r_; }
+  // a joint given by its initial angle and rate: body i (and what hangs on it beyond this joint)
+  // is turned by angle (rad) about the global axis through P and given the rate (rad/s) about it
+  struct InitialTurn {
+    int body_i = -1, body_j = -1;
+    Eigen::Vector3d axis, point;
+    double angle = 0.0, rate = 0.0;
+  };
+  void initial_turn(const InitialTurn& t) { turns_.push_back(t); }
+  const std::vector<InitialTurn>& turns() const { return turns_; }
   json& resolved() { return resolved_; }
 
  private:
@@ -103,6 +112,7 @@ class ElementReader {
   bool body_frame_;
   json& resolved_;
   std::vector<std::pair<std::string, int>> read_bodies_;
+  std::vector<InitialTurn> turns_;
   int frame_body(const KeySpec& s) const;
 };
 

@@ -74,6 +74,8 @@ std::optional<Model> build_model(const io::JsonDoc& doc, const json& model, Erro
   for (const auto& b : bodies) body_names.push_back(b.name);
   std::map<std::string, int> element_names;  // joints and forces share the column namespace
 
+  std::vector<std::pair<size_t, ElementReader::InitialTurn>> turns;  // (joint index, turn)
+
   // joints: each type from the registry (runner/elements.h) ------------------------------------
   json rjoints = json::array();
   if (const json* arr = top.array("joints")) {
@@ -103,6 +105,7 @@ std::optional<Model> build_model(const io::JsonDoc& doc, const json& model, Erro
       ElementReader er(j, jt->keys, bodies, body_names, gravity, frame == "body", rj);
       std::unique_ptr<core::Constraint> c = jt->build(er);
       if (!c) continue;
+      for (const auto& t : er.turns()) turns.push_back({sys.constraints().size(), t});
       c->name = jname.value_or("");
       if (jname) element_names[*jname] = 1;
       sys.add_constraint(std::move(c));
@@ -176,6 +179,31 @@ std::optional<Model> build_model(const io::JsonDoc& doc, const json& model, Erro
   Eigen::VectorXd q, v, phi, gamma;
   Eigen::MatrixXd D;
   sys.initial_coordinates(q, v);
+  // joints given by an initial angle or rate turn body i and every body joined to it beyond the
+  // joint (not through body j); a closed loop back to body j is then closed by the assembly
+  for (const auto& [jc, t] : turns) {
+    std::vector<int> moving = {t.body_i}, stack = {t.body_i};
+    while (!stack.empty()) {
+      const int b = stack.back();
+      stack.pop_back();
+      for (size_t c = 0; c < sys.constraints().size(); ++c) {
+        if (c == jc) continue;
+        const auto bs = sys.constraints()[c]->bodies();
+        if (bs.size() < 2 || std::find(bs.begin(), bs.end(), b) == bs.end()) continue;
+        for (int o : bs)
+          if (o != t.body_j && std::find(moving.begin(), moving.end(), o) == moving.end()) { moving.push_back(o); stack.push_back(o); }
+      }
+    }
+    const Eigen::Matrix3d R = Eigen::AngleAxisd(t.angle, t.axis).toRotationMatrix();
+    for (int k : moving) {
+      const Eigen::Vector3d r = t.point + R * (q.segment<3>(7 * k) - t.point);
+      q.segment<3>(7 * k) = r;
+      q.segment<4>(7 * k + 3) = core::euler_from_rotation(R * core::rotation_from_euler(q.segment<4>(7 * k + 3)));
+      v.segment<3>(6 * k) = R * v.segment<3>(6 * k) + t.rate * t.axis.cross(r - t.point);
+      v.segment<3>(6 * k + 3) = R * v.segment<3>(6 * k + 3) + t.rate * t.axis;
+    }
+  }
+  if (!turns.empty()) sys.set_initial_coordinates(q, v);
   core::State s;
   core::make_state(sys.nb(), q.data(), v.data(), 0.0, s);
   sys.assemble(s, phi, D, gamma);

@@ -91,6 +91,33 @@ TEST(InitialConditions, NoAssemblyExitsWith65NamingTheJoints) {
   fs::remove_all(dir);
 }
 
+TEST(InitialConditions, ARevoluteJointsInitialAngleAndRateTurnWhatHangsOnIt) {
+  json m = json::parse(kPendulum);
+  m["bodies"][2].erase("velocity_m_s");
+  m["bodies"][1]["euler_parameters"] = {1, 0, 0, 0};  // rod1 along x from the shoulder to the elbow
+  m["bodies"][1]["position_m"] = {0.1, 0, 0};
+  m["bodies"][2]["position_m"] = {0.3, 0, 0};
+  m["joints"][1] = {{"name", "shoulder"}, {"type", "revolute"}, {"body_i", "rod1"}, {"body_j", "base"}, {"point_m", {0, 0, 0}},
+                    {"axis", {0, 1, 0}}, {"initial_angle_deg", 30.0}, {"initial_rate_rad_s", 2.0}};
+  m["joints"][2]["point_m"] = {0.2, 0, 0};
+  const io::JsonDoc doc = io::JsonDoc::parse(m.dump(), "pendulum.json");
+  Errors errors;
+  auto model = build_model(doc, doc.root(), errors);
+  ASSERT_TRUE(model);
+  Eigen::VectorXd q, v;
+  model->system->initial_coordinates(q, v);
+  // a turn of 30° about +y takes +x towards -z: rod2's centre (0.3, 0, 0) goes to (0.3 cos 30°, 0, -0.3 sin 30°)
+  const double c = std::cos(M_PI / 6), s = std::sin(M_PI / 6);
+  EXPECT_NEAR((q.segment<3>(14) - Eigen::Vector3d(0.3 * c, 0, -0.3 * s)).norm(), 0.0, 1e-15);
+  EXPECT_NEAR((q.segment<3>(7) - Eigen::Vector3d(0.1 * c, 0, -0.1 * s)).norm(), 0.0, 1e-15);
+  // the rate: ω = 2 ŷ on both, v = ω × r
+  EXPECT_NEAR((v.segment<3>(15) - Eigen::Vector3d(0, 2, 0)).norm(), 0.0, 1e-15);
+  EXPECT_NEAR((v.segment<3>(12) - Eigen::Vector3d(0, 2, 0).cross(Eigen::Vector3d(0.3 * c, 0, -0.3 * s))).norm(), 0.0, 1e-15);
+  // a consistent state: nothing to assemble or project; the base does not move
+  EXPECT_TRUE(model->initial_assembly.is_null()) << model->initial_assembly.dump();
+  EXPECT_EQ(q.segment<3>(0), Eigen::Vector3d::Zero());
+}
+
 TEST(InitialConditions, AConstraintNormAboveTheFilesToleranceFailsTheCaseWithExit2) {
   json m = json::parse(kPendulum);
   m["constraint_tolerance_m"] = 1e-17;  // below what the integration holds
