@@ -31,7 +31,7 @@ inline constexpr const char* kOutputFolder = ".check";
 // --- settings (defaults, or a check file) -------------------------------------------------
 // Column classes of time series: positions (x,y,z, *_m), velocities (vx,vy,vz, *_m_s),
 // accelerations (ax,ay,az), angles (*_deg), energy (energy,kinetic,potential,energy_balance,
-// *_J), diagnostics (constraint_norm, euler_norm_dev), moments (*_N_m), other (anything else).
+// *_J, *_W), diagnostics (constraint_norm, euler_norm_dev), moments (*_N_m), other (anything else).
 std::string column_class(const std::string& column);
 // the unit of a column from its name or suffix ("m", "m/s", "deg", "J", "N·m", ...; "" unknown)
 std::string unit_of(const std::string& column);

@@ -222,7 +222,7 @@ std::string column_class(const std::string& c) {
   if (leaf == "ax" || leaf == "ay" || leaf == "az" || ends_with(leaf, "_m_s2")) return "accelerations";
   if (ends_with(leaf, "_deg")) return "angles";
   if (leaf == "energy" || leaf == "kinetic" || leaf == "potential" || leaf == "stored" || leaf == "damper_work" ||
-      leaf == "energy_balance" || ends_with(leaf, "_J"))
+      leaf == "energy_balance" || ends_with(leaf, "_J") || ends_with(leaf, "_W"))
     return "energy";
   return "other";
 }

@@ -450,10 +450,10 @@ struct ElementColumns {
 };
 std::vector<ElementColumns> element_columns(const std::vector<const CaseData*>& cs) {
   static const std::set<std::string> base = {"t", "x", "y", "z", "vx", "vy", "vz", "ax", "ay", "az", "energy", "kinetic", "potential",
-                                             "energy_balance", "constraint_norm", "euler_norm_dev"};
+                                             "stored", "energy_balance", "constraint_norm", "euler_norm_dev"};
   static const std::vector<std::pair<std::string, std::string>> legacy = {
       {"latitude_deg", "rom_cone"}, {"longitude_deg", "rom_cone"}, {"sigma_max_deg", "rom_cone"}, {"kappa_deg", "rom_cone"},
-      {"m_mr", "rom_cone"},         {"stored", "rom_cone"},        {"m_d", "joint_damper"},       {"damper_work", "joint_damper"}};
+      {"m_mr", "rom_cone"},         {"m_d", "joint_damper"},       {"damper_work", "joint_damper"}};
   std::vector<ElementColumns> out;
   const CaseData* first = nullptr;
   for (const CaseData* c : cs)

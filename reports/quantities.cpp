@@ -21,12 +21,12 @@ const std::vector<QuantityRule>& quantity_rules() {
       {"energy", "J", "mechanical energy [J]", "energy"},
       {"kinetic", "J", "kinetic energy [J]", "energy"},
       {"potential", "J", "potential energy [J]", "energy"},
+      {"stored", "J", "stored energy [J]", "energy"},
       {"energy_balance", "J", "energy balance residual [J]", "energy"},
       {"constraint_norm", "", "\u2016\u03a6\u2016 (2-norm)", ""},
       {"nfe + nfe_ls", "", "RHS evaluations (nfe + nfe_ls)", ""},
       {"euler_norm_dev", "", "max |\u2016p\u2016 \u2212 1| over bodies", ""},
       // the element outputs of today's files (before "<element>.<output>" names)
-      {"stored", "J", "stored energy [J]", "energy"},
       {"damper_work", "J", "damper work [J]", "energy"},
       {"m_mr", "N\u00b7m", "cone moment [N\u00b7m]", "moment"},
       {"m_d", "N\u00b7m", "damper moment [N\u00b7m]", "moment"},

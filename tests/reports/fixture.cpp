@@ -103,8 +103,9 @@ Stats write_timeseries(const fs::path& file, const CaseDef& c, const FixtureOpti
   std::vector<double> vx(n), vy(n), vz(n), w(n);
   for (int i = 0; i < n; ++i) vx[i] = d(x, i), vy[i] = d(y, i), vz[i] = d(z, i), w[i] = d(th, i);
   std::string out =
-      "t,x,y,z,vx,vy,vz,ax,ay,az,energy,latitude_deg,longitude_deg,constraint_norm,kinetic,potential,stored,"
-      "damper_work,energy_balance,sigma_max_deg,kappa_deg,m_mr,m_d,euler_norm_dev\n";
+      "t,x,y,z,vx,vy,vz,ax,ay,az,energy,ankle_rom.latitude_deg,ankle_rom.longitude_deg,constraint_norm,kinetic,"
+      "potential,stored,ankle_damper.work_J,energy_balance,ankle_rom.sigma_max_deg,ankle_rom.kappa_deg,"
+      "ankle_rom.moment_N_m,ankle_damper.moment_N_m,euler_norm_dev\n";
   Stats s;
   const double e0 = -0.52, e_plateau = -0.61;
   for (int i = 0; i < n; ++i) {

@@ -653,10 +653,10 @@ FigureSpec fig_latitude(const RunData& run) {
     p.yname = "angle [deg]";
     p.y_from_zero = true;
     const CaseData* c = usable(run, cases[k][0], cases[k][1], f.notes);
-    if (has_cols(c, {"latitude_deg", "sigma_max_deg"})) {
+    if (has_cols(c, {"ankle_rom.latitude_deg", "ankle_rom.sigma_max_deg"})) {
       bool modified = std::string(cases[k][1]).rfind("modified", 0) == 0;
-      p.series.push_back(b.line(*c, "t", "sigma_max_deg", "limit \u03c3_max(\u03c8)", style_of("#222222", 1.1, "5 3")));
-      p.series.push_back(b.line(*c, "t", "latitude_deg", modified ? "latitude \u03c3, modified" : "latitude \u03c3, classical",
+      p.series.push_back(b.line(*c, "t", "ankle_rom.sigma_max_deg", "limit \u03c3_max(\u03c8)", style_of("#222222", 1.1, "5 3")));
+      p.series.push_back(b.line(*c, "t", "ankle_rom.latitude_deg", modified ? "latitude \u03c3, modified" : "latitude \u03c3, classical",
                                 style_of(modified ? svg::kModified : svg::kClassical)));
     } else if (c) {
       f.notes.push_back(c->id() + ": timeseries.csv has no latitude_deg or sigma_max_deg");

@@ -12,3 +12,8 @@ if(Python3_Interpreter_FOUND)
   add_test(NAME ExperimentSchema.EveryShippedExperimentValidates
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_schema.py ${PROJECT_SOURCE_DIR})
 endif()
+# cmake --install, then the installed talus runs from anywhere (README "Install")
+add_test(NAME runner.install_runs_from_anywhere
+         COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DSRC=${PROJECT_SOURCE_DIR}
+                 -DOUT=${CMAKE_CURRENT_BINARY_DIR}/install-test -P ${CMAKE_CURRENT_SOURCE_DIR}/install.cmake)
+set_tests_properties(runner.install_runs_from_anywhere PROPERTIES TIMEOUT 600)
