@@ -1,4 +1,4 @@
-// Renderer benchmark (issue 4): frames/s drawn at 1280x720 with 4x MSAA (including the read-back),
+// Renderer benchmark: frames/s drawn at 1280x720 with 4x MSAA (including the read-back),
 // frames/s encoded (VP9 640x360, and H.264), and with --paper-set the wall time of rendering the
 // paper's set: 10 cases x 5 s, default settings (snapshots, strips, 150-frame videos).
 //   render_bench [--gl osmesa|egl] [--paper-set] [--frames N]

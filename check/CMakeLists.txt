@@ -1,4 +1,4 @@
-# owned by the regression-check work (issue 6)
+# the regression checker, `talus check` (check/README.md)
 pkg_check_modules(TALUS_CHECK_DEPS REQUIRED IMPORTED_TARGET libpng libavformat libavcodec libavutil libswscale)
 file(GLOB TALUS_CHECK_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(talus_check STATIC ${TALUS_CHECK_SOURCES})

@@ -1,4 +1,4 @@
-// Public interface of the regression checker (issue 6).
+// Public interface of the regression checker, `talus check` (check/README.md).
 #pragma once
 #include "io/cli_context.h"
 

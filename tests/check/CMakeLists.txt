@@ -1,4 +1,4 @@
-# owned by the regression-check work (issue 6)
+# tests of the regression checker, `talus check` (check/README.md)
 pkg_check_modules(TALUS_CHECK_TEST_AV REQUIRED IMPORTED_TARGET libavformat libavcodec libavutil libswscale)
 add_executable(check_test check_test.cc video_writer.cc)
 target_link_libraries(check_test PRIVATE talus_check talus_io GTest::gtest_main PkgConfig::TALUS_CHECK_TEST_AV)

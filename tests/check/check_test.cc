@@ -1,4 +1,4 @@
-// Tests of `talus check` (issue 6): synthetic run folders built here (docs/LAYOUT.md), compared
+// Tests of `talus check` (check/README.md): synthetic run folders built here (docs/LAYOUT.md), compared
 // with copies that differ in one value, one block of pixels, one case, one column, one counter.
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-# ctest driver (issue 6): runs experiments/regression.json and checks it against the committed
+# ctest driver of the regression check (check/README.md): runs experiments/regression.json and checks it against the committed
 # baseline; with DETERMINISM=ON, runs it twice and requires byte-identical CSVs and identical pixels.
 # -DTALUS=<talus binary> -DSRC=<source dir> -DOUT=<scratch folder> [-DDETERMINISM=ON]
 cmake_minimum_required(VERSION 3.20)

@@ -1,4 +1,4 @@
-// An independent formulation of the foot-and-leg model (SPEC §2-4) in joint coordinates, used as
+// An independent formulation of the foot-and-leg model (docs/equations.md) in joint coordinates, used as
 // the reference for the Cartesian engine (tests/core/joint_coordinates_test.cpp,
 // bench/accuracy_bench.cpp). Written from scratch: it uses none of core/ and none of runner/.
 //
@@ -41,7 +41,7 @@ inline M3 axis_rotation(const V3& u, double t) {
   return M3::Identity() + std::sin(t) * K + (1.0 - std::cos(t)) * K * K;
 }
 
-// SPEC §2, Eqs. 5-8: ρ = 19.8°, θ = 35.3°, ε = 6.0°, τ = 8.0°
+// axes as tilts (docs/equations.md, the paper's Eqs. 5-8): ρ = 19.8°, θ = 35.3°, ε = 6.0°, τ = 8.0°
 inline V3 talocalcaneal_axis() {
   const double rho = 19.8 * kDeg, theta = 35.3 * kDeg;
   const double th_re = std::atan(std::tan(theta) * std::cos(rho));
@@ -61,8 +61,8 @@ struct RigidPart {
 
 struct Options {
   double link_length = 0.0;  // l; P_i = P_j + (0, 0, -l)
-  bool cone = false;         // SPEC §4 circumduction cone
-  bool damper = false;       // SPEC §4 damper, j_h = 0.568 N·m·s
+  bool cone = false;         // range-of-motion cone (docs/equations.md)
+  bool damper = false;       // joint damper (docs/equations.md), j_h = 0.568 N·m·s
 };
 
 class FootModel {
@@ -121,7 +121,7 @@ class FootModel {
     return e;
   }
 
-  // SPEC §4's angles of the main foot's u_r = R (1, 0, 0) in the leg's joint frame
+  // the cone's angles (docs/equations.md) of the main foot's u_r = R (1, 0, 0) in the leg's joint frame
   struct ConeAngles {
     double psi, sigma, sigma_max, kappa;
     V3 u_r, n;  // n: the cone's inward normal at (ψ, σ_max)

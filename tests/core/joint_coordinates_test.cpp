@@ -1,11 +1,11 @@
-// Issue 2's independent formulation: the foot-and-leg model written again in joint coordinates
+// An independent formulation: the foot-and-leg model written again in joint coordinates
 // (tests/core/joint_coordinate_model.h: Kane's equations, exact velocity-product terms, RK4) and
 // compared with the Cartesian engine run through the runner from experiments/paper.json.
-//   - the reference itself: axes from SPEC §2's formulas, velocities consistent with positions,
+//   - the reference itself: axes from the tilt formulas of docs/equations.md, velocities consistent with positions,
 //     energy conserved, converged in its step;
 //   - the Cartesian engine's main-foot centre of mass agrees with it within 1e-6 m over 5 s for
 //     the classical and the modified joint (free motion);
-//   - the same with the range-of-motion cone and the damper (issue 3), within 1e-6 m;
+//   - the same with the range-of-motion cone and the damper (docs/equations.md), within 1e-6 m;
 //   - the modified joint tends to the classical one as l -> 0 (Cartesian engine).
 #include "talus_source_dir.h"
 #include <cmath>
@@ -89,7 +89,7 @@ double max_distance(const std::vector<V3>& a, const std::vector<V3>& b, size_t n
 }
 
 TEST(JointCoordinateReference, AxesFollowSpecFormulas) {
-  // SPEC §2 prints them to 5 decimals
+  // docs/equations.md (Universal joints) gives them to 5 decimals
   const V3 si = jc::talocalcaneal_axis(), sj = jc::talocrural_axis();
   EXPECT_NEAR((si - V3(0.78304, 0.28191, 0.55442)).lpNorm<Eigen::Infinity>(), 0.0, 6e-6);
   EXPECT_NEAR((sj - V3(0.10352, 0.98495, 0.13843)).lpNorm<Eigen::Infinity>(), 0.0, 6e-6);
@@ -174,7 +174,7 @@ TEST(CartesianVsJointCoordinates, FreeMotionModified) {
   EXPECT_GT(max_distance(eng, engine_free_motion("classical"), eng.size()), 1e-3);
 }
 
-// Issue 3's accuracy target with the range-of-motion cone (and damper) in both formulations.
+// The accuracy target (1e-4 m) with the range-of-motion cone (and damper) in both formulations.
 // The cone moment is only C¹ in the latitude (and C⁰ across the σ_max knots), so the reference is
 // integrated by the adaptive step-doubling RK4, tolerance 1e-12 (its own error ~1e-11 m, bench).
 class RangeOfMotionCase : public ::testing::TestWithParam<const char*> {};
@@ -197,7 +197,7 @@ TEST_P(RangeOfMotionCase, CartesianMatchesJointCoordinates) {
   const double d = max_distance(eng, ref, ref.size());
   std::printf("[range-of-motion/%s] max |COM_cartesian - COM_joint| over 5 s = %.3e m (max κ %.2f°)\n", GetParam(), d,
               kappa_max / jc::kDeg);
-  EXPECT_LT(d, 1e-6);  // issue 3's target is 1e-4 m; measured 3.4e-8 m at most
+  EXPECT_LT(d, 1e-6);  // the target is 1e-4 m; measured 3.4e-8 m at most
 }
 
 INSTANTIATE_TEST_SUITE_P(Cases, RangeOfMotionCase,

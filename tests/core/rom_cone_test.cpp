@@ -1,4 +1,4 @@
-// The range-of-motion cone and the joint damper (SPEC §4): angles of known orientations,
+// The range-of-motion cone and the joint damper (docs/equations.md): angles of known orientations,
 // σ_max between knots and across the 360° wrap, the moment law's continuity, its direction
 // (it always pushes back), the action-reaction pair, its potential, and the damper's power.
 #include <cmath>

@@ -1,4 +1,4 @@
-# tests of the renderer (issue 4)
+# tests of the renderer
 add_executable(render_tool render_tool.cpp)
 target_link_libraries(render_tool PRIVATE talus_render)
 set_target_properties(render_tool PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})

@@ -1,4 +1,4 @@
-// Renderer tests (issue 4): meshes and their errors, settings, pose math, decoded-pixel image
+// Renderer tests: meshes and their errors, settings, pose math, decoded-pixel image
 // regression against baselines, determinism in one and in two processes, OSMesa vs EGL, where
 // the foot is drawn, videos read back with libavformat, and the `render` subcommand.
 #include "talus_source_dir.h"
