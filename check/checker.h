@@ -23,10 +23,12 @@
 
 #include <nlohmann/json.hpp>
 
+#include "io/run_folder.h"
+
 namespace talus::check {
 
 // the folder of a run where `talus check` writes its reports (study ids never start with '.')
-inline constexpr const char* kOutputFolder = ".check";
+inline constexpr const char* kOutputFolder = io::run_folder::kCheckFolder;
 
 // --- settings (defaults, or a check file) -------------------------------------------------
 // Column classes of time series: positions (x,y,z, *_m), velocities (vx,vy,vz, *_m_s),
@@ -185,9 +187,5 @@ struct UpdateResult {
   std::map<std::string, int> by_kind;                           // files written, per file kind
 };
 UpdateResult update_baseline(const Options& options);
-
-// true if `dir` may be replaced by talus: it does not exist, is empty, or holds a manifest.json
-// written by talus ({"program": {"name": "talus"}}); `why` says what it holds otherwise
-bool is_talus_folder(const std::filesystem::path& dir, std::string* why = nullptr);
 
 }  // namespace talus::check

@@ -16,9 +16,8 @@
 #include "check/glb.h"
 #include "check/image.h"
 #include "check/report.h"
-#include "check/run_folder.h"
-#include "check/table.h"
 #include "io/errors.h"
+#include "io/run_folder.h"
 
 namespace talus::check {
 namespace fs = std::filesystem;
@@ -31,6 +30,25 @@ const char* const kCounters[] = {"nfe", "nfe_ls", "nsteps", "nje", "netf", "nni"
 // the keys of a manifest case entry that are inputs of the case (the rest are results)
 const char* const kCaseSettings[] = {"horizon_s", "report_step_s", "solver"};
 constexpr size_t kPlotPoints = 400;
+namespace rf = io::run_folder;
+using io::parse_number;
+using io::parse_text_csv;
+using io::TextTable;
+
+// the key columns of a tidy table: those of "study", "case", "id" it has, in that order; none: rows by number
+std::vector<std::string> table_key(const TextTable& t) {
+  std::vector<std::string> key;
+  for (const char* k : {"study", "case", "id"})
+    if (t.column(k) >= 0) key.push_back(k);
+  return key;
+}
+// "free-motion/classical" (key cells joined by '/'), or "#<row number>" without key columns
+std::string row_key(const TextTable& t, size_t row, const std::vector<std::string>& key) {
+  if (key.empty()) return "#" + std::to_string(row + 1);
+  std::string k;
+  for (const auto& c : key) k += (k.empty() ? "" : "/") + t.rows[row][static_cast<size_t>(t.column(c))];
+  return k;
+}
 
 std::string num(double x) {
   char b[64];
@@ -359,30 +377,8 @@ struct Checker {
 
   // OpenSim storage / motion: the header lines (before `endheader`) and then the columns by name
   void compare_opensim(const Pair& p) {
-    auto split = [](const fs::path& path, std::vector<std::string>& header, std::string& body) {
-      const std::string text = read_text(path);
-      size_t pos = 0;
-      bool ended = false;
-      while (pos < text.size()) {
-        size_t e = text.find('\n', pos);
-        if (e == std::string::npos) e = text.size();
-        std::string line = text.substr(pos, e - pos);
-        if (!line.empty() && line.back() == '\r') line.pop_back();
-        pos = e + 1;
-        if (line == "endheader") {
-          ended = true;
-          break;
-        }
-        header.push_back(line);
-      }
-      if (!ended) throw ConfigError(path.string() + ": no \"endheader\" line (not an OpenSim storage file)");
-      body = text.substr(std::min(pos, text.size()));
-      std::replace(body.begin(), body.end(), '\t', ',');
-    };
-    std::vector<std::string> ha, hb;
-    std::string ba, bb;
-    split(run.root / p.rel_a, ha, ba);
-    split(base.root / p.rel_b, hb, bb);
+    const rf::Storage sa = rf::read_storage(run.root / p.rel_a), sb = rf::read_storage(base.root / p.rel_b);
+    const std::vector<std::string>&ha = sa.header, &hb = sb.header;
     auto key_of = [](const std::string& line) { return line.substr(0, line.find('=')); };
     std::map<std::string, std::string> ma, mb;
     std::vector<std::string> order;
@@ -404,10 +400,8 @@ struct Checker {
       d.old_value = ib == mb.end() ? json() : json(ib->second);
       d.new_value = ia == ma.end() ? json() : json(ia->second);
     }
-    Csv A = io::parse_csv(ba, (run.root / p.rel_a).string()), B = io::parse_csv(bb, (base.root / p.rel_b).string());
+    const Csv &A = sa.table, &B = sb.table;
     const int ta = col(A, "time"), tb = col(B, "time");
-    if (ta < 0) throw ConfigError((run.root / p.rel_a).string() + ": no \"time\" column after endheader");
-    if (tb < 0) throw ConfigError((base.root / p.rel_b).string() + ": no \"time\" column after endheader");
     columns_present(A, B, p.case_id, p.rel_a);
     compare_scalar_columns(A, ta, B, tb, match_instants(A, ta, B, tb, p.case_id, p.rel_a), p, {});
   }
@@ -787,8 +781,8 @@ struct Checker {
       bool hb = b.is_object() && b.contains(k) && b[k].is_number();
       if (!ha && !hb) continue;
       if (ha != hb) {
-        auto& d = add("fail", "missing_counter", case_id, "manifest.json",
-                      "manifest.json " + where + "." + k + ": " + (ha ? "not in the baseline" : "missing in the run"));
+        auto& d = add("fail", "missing_counter", case_id, rf::kManifest,
+                      std::string(rf::kManifest) + " " + where + "." + k + ": " + (ha ? "not in the baseline" : "missing in the run"));
         d.column = k;
         continue;
       }
@@ -799,8 +793,8 @@ struct Checker {
       char sign[80];
       if (std::isinf(rel)) std::snprintf(sign, sizeof sign, "from 0");
       else std::snprintf(sign, sizeof sign, "%+.1f%%", 100.0 * (va - vb) / std::fabs(vb));
-      auto& d = add(fail ? "fail" : "warn", kind, case_id, "manifest.json",
-                    "manifest.json " + where + "." + k + ": run " + shortnum(va) + ", baseline " + shortnum(vb) + " (" +
+      auto& d = add(fail ? "fail" : "warn", kind, case_id, rf::kManifest,
+                    std::string(rf::kManifest) + " " + where + "." + k + ": run " + shortnum(va) + ", baseline " + shortnum(vb) + " (" +
                         sign + "; warn above ±" + pct(settings.counter_warn) + ", fail above ±" +
                         pct(settings.counter_fail) + ")");
       d.column = k;
@@ -834,7 +828,7 @@ struct Checker {
       }
       return out;
     };
-    auto ea = entries(run.manifest.root), eb = entries(base.manifest.root);
+    auto ea = entries(run.manifest.root()), eb = entries(base.manifest.root());
     std::map<std::string, const json*> ma, mb;
     for (const auto& [k, id, e] : ea) ma[k] = e;
     for (const auto& [k, id, e] : eb) mb[k] = e;
@@ -842,21 +836,21 @@ struct Checker {
     for (const auto& [key, id, e] : eb) {
       auto it = ma.find(key);
       if (it == ma.end()) {
-        add("fail", "cost", owner(id), "manifest.json", "manifest.json cost entry " + key + ": missing in the run");
+        add("fail", "cost", owner(id), rf::kManifest, std::string(rf::kManifest) + " cost entry " + key + ": missing in the run");
         continue;
       }
       compare_counters(counters_of(*it->second), counters_of(*e), owner(id), "cost[" + key + "]", "cost");
     }
     for (const auto& [key, id, e] : ea)
-      if (!mb.count(key)) add("fail", "cost", owner(id), "manifest.json", "manifest.json cost entry " + key + ": not in the baseline");
+      if (!mb.count(key)) add("fail", "cost", owner(id), rf::kManifest, std::string(rf::kManifest) + " cost entry " + key + ": not in the baseline");
 
-    const json& a = run.manifest.root;
-    const json& b = base.manifest.root;
+    const json& a = run.manifest.root();
+    const json& b = base.manifest.root();
     auto info = [&](const json::json_pointer& p, const std::string& what) {
       json va = a.contains(p) ? a[p] : json(), vb = b.contains(p) ? b[p] : json();
       if (va != vb) {
-        auto& d = add("info", "manifest", "", "manifest.json",
-                      "manifest.json " + p.to_string() + " (" + what + "): run " + va.dump() + ", baseline " + vb.dump());
+        auto& d = add("info", "manifest", "", rf::kManifest,
+                      std::string(rf::kManifest) + " " + p.to_string() + " (" + what + "): run " + va.dump() + ", baseline " + vb.dump());
         d.column = p.to_string();
         d.old_value = vb;
         d.new_value = va;
@@ -941,9 +935,9 @@ struct Checker {
       if (ca.entry.contains(k)) sa[k] = ca.entry[k];
       if (cb.entry.contains(k)) sb[k] = cb.entry[k];
     }
-    if (run.manifest.root.contains("render_settings")) sa["render"] = run.manifest.root["render_settings"];
-    if (base.manifest.root.contains("render_settings")) sb["render"] = base.manifest.root["render_settings"];
-    input_diff(sa, sb, "settings", ca.id, "manifest.json");
+    if (run.manifest.root().contains("render_settings")) sa["render"] = run.manifest.root()["render_settings"];
+    if (base.manifest.root().contains("render_settings")) sb["render"] = base.manifest.root()["render_settings"];
+    input_diff(sa, sb, "settings", ca.id, rf::kManifest);
   }
 
   // --- images ----------------------------------------------------------------------------------
@@ -1079,7 +1073,7 @@ struct Checker {
     compare_settings(ca, cb);
     // then the outputs
     if (ca.status != cb.status) {
-      auto& d = add("fail", "status", id, "manifest.json", "manifest.json status: run \"" + ca.status + "\", baseline \"" + cb.status + "\"");
+      auto& d = add("fail", "status", id, rf::kManifest, std::string(rf::kManifest) + " status: run \"" + ca.status + "\", baseline \"" + cb.status + "\"");
       d.column = "status";
       d.old_value = cb.status;
       d.new_value = ca.status;
@@ -1267,15 +1261,15 @@ struct Checker {
 const std::vector<Kind>& registry() {
   static const std::vector<Kind> kinds = {
       // inputs of a case
-      {{"model", {"model.json"}, true, true,
+      {{"model", {rf::kModel}, true, true,
         "the resolved model: an input, compared first, by JSON path (named elements by name; elements disabled "
         "on both sides ignored)"},
        &Checker::compare_model, true},
       // outputs of a case
-      {{"timeseries", {"timeseries.csv"}, true, true,
+      {{"timeseries", {rf::kTimeseries}, true, true,
         "every column by name on the matched instants: |a-b| <= atol + rtol |b|, tolerance by column class"},
        &Checker::compare_timeseries},
-      {{"poses", {"poses.csv"}, true, true,
+      {{"poses", {rf::kPoses}, true, true,
         "every body's position (distance, length tolerance) and orientation (rotation angle), other columns as "
         "time-series columns"},
        &Checker::compare_poses},
@@ -1291,25 +1285,25 @@ const std::vector<Kind>& registry() {
         "per keyframe, node hierarchy, mesh geometry bytes and materials"},
        &Checker::compare_motion},
       // the run's own files
-      {{"manifest", {"manifest.json"}, false, true,
+      {{"manifest", {rf::kManifest}, false, true,
         "status and solver counters of every case (compared with its case), cost entries, versions (notes); "
         "wall times never"},
        &Checker::compare_manifest},
-      {{"claims", {"findings.json", "claims.json"}, false, true,
+      {{"claims", {rf::kFindings, "claims.json"}, false, true,
         "lists of objects with an \"id\" matched by id: verdicts exactly, numbers within the claims tolerance, "
         "other text as notes"},
        &Checker::compare_claims},
-      {{"table", {"sweep.csv", "*sweep*.csv", "figures/*.csv", "tables/*.csv"}, false, true,
+      {{"table", {"sweep.csv", "*sweep*.csv", std::string(rf::kFigures) + "/*.csv", "tables/*.csv"}, false, true,
         "a tidy table: rows by their key columns (study, case, id when present, else the row number), numeric "
         "cells within the column's tolerance, text cells exactly"},
        &Checker::compare_table},
       // not compared, by design
-      {{"experiment", {"experiment.json"}, false, false,
+      {{"experiment", {rf::kExperiment}, false, false,
         "an input: compared as each case's resolved model.json and settings"}},
-      {{"cost-table", {"cost.csv"}, false, false, "the same counters as manifest.json's cost entries, plus wall times"}},
-      {{"log", {"run.log", "*.log"}, false, false, "the log holds wall times"}},
+      {{"cost-table", {rf::kCost}, false, false, "the same counters as manifest.json's cost entries, plus wall times"}},
+      {{"log", {rf::kRunLog, "*.log"}, false, false, "the log holds wall times"}},
       {{"case-log", {"*.log"}, true, false, "the log holds wall times"}},
-      {{"report", {"index.html", "*.html", "figures/*.svg", "assets/*", "*.css", "*.js"}, false, false,
+      {{"report", {rf::kIndex, "*.html", std::string(rf::kFigures) + "/*.svg", "assets/*", "*.css", "*.js"}, false, false,
         "drawn from the compared data (figure CSVs, claims, time series)"}},
   };
   return kinds;

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "io/io.h"
+#include "io/run_folder.h"
 
 namespace talus::check {
 
@@ -30,5 +31,13 @@ Json load_json(const std::filesystem::path& path);
 // numeric CSV with a header line; ConfigError naming file:line when malformed
 using Csv = io::Table;
 Csv load_csv(const std::filesystem::path& path);
+
+// the run folder as io/run_folder.h reads it: manifest.json's cases and each case's files
+using io::run_folder::CaseEntry;
+using io::run_folder::FileSets;
+using io::run_folder::RunFolder;
+using io::run_folder::files_below;
+using io::run_folder::read_run_folder;
+using io::run_folder::split_files;
 
 }  // namespace talus::check

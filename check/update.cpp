@@ -9,35 +9,11 @@
 
 #include "check/checker.h"
 #include "check/files.h"
-#include "check/run_folder.h"
 #include "io/errors.h"
+#include "io/run_folder.h"
 
 namespace talus::check {
 namespace fs = std::filesystem;
-
-bool is_talus_folder(const fs::path& dir, std::string* why) {
-  auto no = [&](const std::string& w) {
-    if (why) *why = w;
-    return false;
-  };
-  std::error_code ec;
-  const fs::file_status st = fs::symlink_status(dir, ec);
-  if (!fs::exists(st)) return true;
-  if (fs::is_symlink(st)) return no("is a symbolic link");
-  if (!fs::is_directory(st)) return no("exists and is not a folder");
-  if (fs::is_empty(dir, ec) && !ec) return true;
-  if (!fs::is_regular_file(fs::symlink_status(dir / "manifest.json", ec)))
-    return no("holds files but no manifest.json: not a talus run or baseline");
-  try {
-    const Json m = load_json(dir / "manifest.json");
-    const auto& r = m.root;
-    if (r.is_object() && r.contains("program") && r["program"].is_object() && r["program"].value("name", "") == "talus")
-      return true;
-  } catch (const Error& e) {
-    return no(std::string("holds a manifest.json that talus cannot read (") + e.what() + ")");
-  }
-  return no("holds a manifest.json not written by talus (no \"program\": {\"name\": \"talus\"})");
-}
 
 namespace {
 void do_update(const Options& o, UpdateResult& r, std::ostream& out) {
@@ -47,7 +23,7 @@ void do_update(const Options& o, UpdateResult& r, std::ostream& out) {
   // refuse before any work: the target must be talus's to replace
   if (fs::exists(target, ec) && fs::equivalent(target, o.run_dir, ec))
     throw UsageError(target.string() + ": the baseline folder is the run folder");
-  if (std::string why; !is_talus_folder(target, &why))
+  if (std::string why; !io::run_folder::is_talus_folder(target, &why))
     throw CantCreateError(target.string() + ": " + why + "; not replaced (choose an empty or new folder, or a talus baseline)");
   const RunFolder run = read_run_folder(o.run_dir);
   {

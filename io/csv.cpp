@@ -1,4 +1,5 @@
-// Numeric CSV tables: one header line of column names, then rows of numbers (std::from_chars).
+// CSV tables (io.h): numeric ones (one header line of column names, then rows of numbers,
+// std::from_chars) and tables of text cells with RFC 4180 quoting.
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -203,6 +204,81 @@ Table read_csv(const std::filesystem::path& path) {
   }
   if (!carry.empty()) parser.line(carry);
   return parser.finish();
+}
+
+int TextTable::column(std::string_view name) const {
+  for (size_t i = 0; i < columns.size(); ++i)
+    if (columns[i] == name) return static_cast<int>(i);
+  return -1;
+}
+
+TextTable parse_text_csv(std::string_view text, const std::string& file) {
+  std::vector<std::vector<std::string>> records;
+  std::vector<int> starts;
+  std::vector<std::string> row;
+  std::string cell;
+  bool quoted = false, any = false;
+  int line = 1, record_line = 1, quote_line = 1;
+  auto end_row = [&] {
+    row.push_back(cell);
+    cell.clear();
+    if (!(row.size() == 1 && row[0].empty() && !any)) {  // a blank line is no row
+      records.push_back(std::move(row));
+      starts.push_back(record_line);
+    }
+    row.clear();
+    any = false;
+  };
+  for (size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (quoted) {
+      if (c == '"' && i + 1 < text.size() && text[i + 1] == '"') {
+        cell += '"';
+        ++i;
+      } else if (c == '"') {
+        quoted = false;
+      } else {
+        if (c == '\n') ++line;
+        cell += c;
+      }
+      continue;
+    }
+    if (c == '"') {
+      quoted = true;
+      any = true;
+      quote_line = line;
+    } else if (c == ',') {
+      row.push_back(cell);
+      cell.clear();
+      any = true;
+    } else if (c == '\n') {
+      end_row();
+      record_line = ++line;
+    } else if (c != '\r') {
+      cell += c;
+      any = true;
+    }
+  }
+  if (quoted) throw ConfigError(file + ":" + std::to_string(quote_line) + ": a quoted cell is not closed");
+  if (!cell.empty() || !row.empty() || any) end_row();
+  if (records.empty()) throw ConfigError(file + ":1: empty table (expected a header line)");
+  TextTable t;
+  t.columns = std::move(records.front());
+  for (size_t i = 1; i < records.size(); ++i) {
+    if (records[i].size() != t.columns.size())
+      throw ConfigError(file + ":" + std::to_string(starts[i]) + ": expected " + std::to_string(t.columns.size()) +
+                        " cells, got " + std::to_string(records[i].size()));
+    t.rows.push_back(std::move(records[i]));
+    t.lines.push_back(starts[i]);
+  }
+  return t;
+}
+
+bool parse_number(const std::string& cell, double& value) {
+  if (cell.empty()) return false;
+  char* end = nullptr;
+  value = std::strtod(cell.c_str(), &end);
+  return end == cell.c_str() + cell.size();
 }
 
 }  // namespace talus::io

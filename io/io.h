@@ -53,6 +53,22 @@ Table read_csv(const std::filesystem::path& path);
 // the same from text in memory; `file` only names it in messages
 Table parse_csv(std::string_view text, std::string file);
 
+// A CSV table of text cells (cost.csv, sweep tables, figure data): a header line, then rows whose
+// cells are numbers or text; RFC 4180 quoting ("a,b", "say ""x""", line breaks inside quotes).
+// Blank lines are skipped. The numeric reader above is this format's fast path for tables of
+// numbers only (timeseries.csv, poses.csv: hundreds of thousands of rows).
+struct TextTable {
+  std::vector<std::string> columns;
+  std::vector<std::vector<std::string>> rows;  // every row has columns.size() cells
+  std::vector<int> lines;                      // the file line each row starts on (1-based)
+  int column(std::string_view name) const;     // index or -1
+};
+// ConfigError "file:line: ..." when a row has the wrong number of cells, a quote is not closed or
+// there is no header line
+TextTable parse_text_csv(std::string_view text, const std::string& file);
+// true if the whole cell is a number (strtod: "nan", "inf" included); `value` holds it then
+bool parse_number(const std::string& cell, double& value);
+
 // --- hashes ----------------------------------------------------------------
 std::string sha256_hex(std::string_view data);
 std::string sha256_file(const std::filesystem::path& path);

@@ -3,10 +3,13 @@
 
 #include <algorithm>
 #include <charconv>
+#include <set>
 
 namespace talus::io::run_folder {
 
+namespace fs = std::filesystem;
 using nlohmann::json;
+using Ptr = nlohmann::json::json_pointer;
 
 namespace {
 // the shortest of 10 significant digits, as the rest of the run folder's numbers
@@ -20,53 +23,27 @@ std::string num10(double v) {
 std::string case_dir(const std::string& study, const std::string& id) { return study + "/" + id; }
 
 std::vector<CostRow> parse_cost_csv(const std::string& text, const std::string& file_name) {
-  std::vector<std::vector<std::string>> lines;
-  size_t pos = 0;
-  while (pos < text.size()) {
-    size_t end = text.find('\n', pos);
-    if (end == std::string::npos) end = text.size();
-    std::string line = text.substr(pos, end - pos);
-    pos = end + 1;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.empty()) continue;
-    std::vector<std::string> f;
-    size_t a = 0;
-    for (size_t b; (b = line.find(',', a)) != std::string::npos; a = b + 1) f.push_back(line.substr(a, b - a));
-    f.push_back(line.substr(a));
-    lines.push_back(std::move(f));
-  }
   std::vector<CostRow> rows;
-  if (lines.empty()) return rows;
-  const auto& head = lines[0];
-  auto col = [&](const std::string& n) {
-    auto it = std::find(head.begin(), head.end(), n);
-    return it == head.end() ? -1 : static_cast<int>(it - head.begin());
-  };
-  const int is = col("study"), ic = col("case"), ih = col("horizon_s"), ist = col("status");
+  if (text.find_first_not_of("\r\n") == std::string::npos) return rows;  // an empty cost table
+  const TextTable t = parse_text_csv(text, file_name);
+  const int is = t.column("study"), ic = t.column("case"), ih = t.column("horizon_s"), ist = t.column("status");
   if (is < 0 || ic < 0 || ih < 0 || ist < 0)
     throw ConfigError(file_name + ":1: expected the columns study,case,horizon_s,...,status");
-  for (size_t k = 1; k < lines.size(); ++k) {
-    const auto& f = lines[k];
-    if (f.size() != head.size())
-      throw ConfigError(file_name + ":" + std::to_string(k + 1) + ": expected " + std::to_string(head.size()) +
-                        " cells, got " + std::to_string(f.size()));
+  for (size_t k = 0; k < t.rows.size(); ++k) {
+    const auto& f = t.rows[k];
     CostRow r;
     r.study = f[static_cast<size_t>(is)];
     r.id = f[static_cast<size_t>(ic)];
     r.status = f[static_cast<size_t>(ist)];
     for (size_t j = 0; j < f.size(); ++j) {
-      if (static_cast<int>(j) == is || static_cast<int>(j) == ic || static_cast<int>(j) == ist || f[j].empty()) continue;
-      size_t used = 0;
+      const int jj = static_cast<int>(j);
+      if (jj == is || jj == ic || jj == ist || f[j].empty()) continue;
       double v = 0.0;
-      try {
-        v = std::stod(f[j], &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      if (used != f[j].size())
-        throw ConfigError(file_name + ":" + std::to_string(k + 1) + ": column " + head[j] + ": expected a number, got \"" + f[j] + "\"");
-      if (static_cast<int>(j) == ih) r.horizon_s = v;
-      else r.counters[head[j]] = v;
+      if (!parse_number(f[j], v))
+        throw ConfigError(file_name + ":" + std::to_string(t.lines[k]) + ": column " + t.columns[j] +
+                          ": expected a number, got \"" + f[j] + "\"");
+      if (jj == ih) r.horizon_s = v;
+      else r.counters[t.columns[j]] = v;
     }
     rows.push_back(std::move(r));
   }
@@ -95,6 +72,150 @@ std::string cost_csv(const json& cost) {
 
 Table read_timeseries(const std::filesystem::path& run_dir, const std::string& case_dir) {
   return read_csv(run_dir / case_dir / kTimeseries);
+}
+
+Storage read_storage(const fs::path& file) {
+  const std::string text = read_file(file);
+  Storage s;
+  size_t pos = 0;
+  bool ended = false;
+  while (pos < text.size()) {
+    size_t e = text.find('\n', pos);
+    if (e == std::string::npos) e = text.size();
+    std::string line = text.substr(pos, e - pos);
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    pos = e + 1;
+    if (line == "endheader") {
+      ended = true;
+      break;
+    }
+    s.header.push_back(std::move(line));
+  }
+  if (!ended) throw ConfigError(file.string() + ": no \"endheader\" line (not an OpenSim storage file)");
+  std::string body = text.substr(std::min(pos, text.size()));
+  std::replace(body.begin(), body.end(), '\t', ',');
+  s.table = parse_csv(body, file.string() + " (after endheader)");
+  if (s.table.column("time") < 0) throw ConfigError(file.string() + ": no \"time\" column after endheader");
+  return s;
+}
+
+const CaseEntry* RunFolder::find(const std::string& id) const {
+  for (const auto& c : cases)
+    if (c.id == id) return &c;
+  return nullptr;
+}
+
+RunFolder read_run_folder(const fs::path& root) {
+  std::error_code ec;
+  if (!fs::is_directory(root, ec)) throw MissingInputError(root.string() + ": no such run folder");
+  RunFolder rf;
+  rf.root = root;
+  rf.manifest = JsonDoc::load(root / kManifest);
+  const json& m = rf.manifest.root();
+  auto bad = [&](const Ptr& p, const std::string& what) { throw ConfigError(rf.manifest.where(p) + ": " + what); };
+  if (!m.is_object()) bad(Ptr(""), std::string("expected an object, got ") + m.type_name());
+  if (!m.contains("cases")) bad(Ptr(""), "expected a \"cases\" array, got none");
+  if (!m["cases"].is_array()) bad(Ptr("/cases"), std::string("expected an array, got ") + m["cases"].type_name());
+  std::set<std::string> seen;
+  for (size_t i = 0; i < m["cases"].size(); ++i) {
+    const Ptr p = Ptr("/cases") / i;
+    const json& e = m["cases"][i];
+    if (!e.is_object()) bad(p, std::string("expected an object, got ") + e.type_name());
+    for (const char* k : {"study", "case"})
+      if (!e.contains(k) || !e[k].is_string() || e[k].get<std::string>().empty())
+        bad(p / k, "expected a non-empty string");
+    CaseEntry c;
+    c.id = case_dir(e["study"].get<std::string>(), e["case"].get<std::string>());
+    c.dir = c.id;
+    if (e.contains("dir")) {
+      if (!e["dir"].is_string()) bad(p / "dir", std::string("expected a string, got ") + e["dir"].type_name());
+      c.dir = e["dir"].get<std::string>();
+    }
+    fs::path d(c.dir);
+    bool escapes = d.empty() || d.is_absolute();
+    for (const auto& part : d)
+      if (part == "..") escapes = true;
+    if (escapes) bad(p / "dir", "expected a folder inside the run folder, got \"" + c.dir + "\"");
+    if (!seen.insert(c.id).second) bad(p, "case " + c.id + " listed twice");
+    c.status = e.contains("status") && e["status"].is_string() ? e["status"].get<std::string>() : "";
+    if (e.contains("solver") && e["solver"].is_object()) {
+      const json& s = e["solver"];
+      if (s.contains("rtol") && s["rtol"].is_number() && s.contains("atol") && s["atol"].is_number()) {
+        c.solver_rtol = s["rtol"].get<double>();
+        c.solver_atol = s["atol"].get<double>();
+        if (!(c.solver_rtol >= 0) || !(c.solver_atol >= 0)) bad(p / "solver", "expected rtol, atol >= 0");
+        c.has_solver = true;
+      }
+    }
+    c.entry = e;
+    c.ptr = p;
+    rf.cases.push_back(std::move(c));
+  }
+  return rf;
+}
+
+std::vector<std::string> files_below(const fs::path& dir) {
+  std::vector<std::string> out;
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) return out;
+  for (auto it = fs::recursive_directory_iterator(dir, ec); !ec && it != fs::recursive_directory_iterator();
+       it.increment(ec)) {
+    const fs::path rel = it->path().lexically_relative(dir);
+    const std::string first = rel.begin()->string();
+    if (it.depth() == 0 && !first.empty() && first[0] == '.') {
+      if (it->is_directory(ec)) it.disable_recursion_pending();
+      continue;  // RUN/.check/, staging folders of an unfinished run
+    }
+    const fs::file_type type = it->symlink_status(ec).type();
+    if (type == fs::file_type::regular || type == fs::file_type::symlink) out.push_back(rel.generic_string());
+  }
+  if (ec) throw MissingInputError("cannot list " + dir.string() + ": " + ec.message());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+FileSets split_files(const RunFolder& rf) {
+  FileSets s;
+  const std::vector<std::string> all = files_below(rf.root);
+  for (const auto& c : rf.cases) s.by_case[c.id];
+  for (const auto& f : all) {
+    const CaseEntry* owner = nullptr;
+    for (const auto& c : rf.cases) {
+      const std::string prefix = fs::path(c.dir).lexically_normal().generic_string() + "/";
+      if (f.compare(0, prefix.size(), prefix) == 0 && (!owner || prefix.size() > owner->dir.size() + 1)) owner = &c;
+    }
+    if (owner) {
+      const std::string prefix = fs::path(owner->dir).lexically_normal().generic_string() + "/";
+      s.by_case[owner->id].push_back(f.substr(prefix.size()));
+    } else {
+      s.run.push_back(f);
+    }
+  }
+  return s;
+}
+
+bool is_talus_folder(const fs::path& dir, std::string* why) {
+  auto no = [&](const std::string& w) {
+    if (why) *why = w;
+    return false;
+  };
+  std::error_code ec;
+  const fs::file_status st = fs::symlink_status(dir, ec);
+  if (!fs::exists(st)) return true;
+  if (fs::is_symlink(st)) return no("is a symbolic link");
+  if (!fs::is_directory(st)) return no("exists and is not a folder");
+  if (fs::is_empty(dir, ec) && !ec) return true;
+  if (!fs::is_regular_file(fs::symlink_status(dir / kManifest, ec)))
+    return no(std::string("holds files but no ") + kManifest + ": not a talus run or baseline");
+  try {
+    const JsonDoc m = JsonDoc::load(dir / kManifest);
+    const json& r = m.root();
+    if (r.is_object() && r.contains("program") && r["program"].is_object() && r["program"].value("name", "") == "talus")
+      return true;
+  } catch (const Error& e) {
+    return no(std::string("holds a ") + kManifest + " that talus cannot read (" + e.what() + ")");
+  }
+  return no(std::string("holds a ") + kManifest + " not written by talus (no \"program\": {\"name\": \"talus\"})");
 }
 
 }  // namespace talus::io::run_folder

@@ -1,7 +1,8 @@
 // The run folder's contract in code (docs/LAYOUT.md): the names of its files and typed readers and
-// writers for the ones more than one module reads (cost.csv, each case's timeseries.csv, the
-// manifest's case list). runner writes a run folder with these; reports, check and the claims
-// read it with these. Messages name the file (and line) as everywhere in talus.
+// writers for the ones more than one module reads (manifest.json's case list, cost.csv, each case's
+// timeseries.csv and timeseries.sto, the run's files by case). runner writes a run folder with
+// these; reports, check and the claims read it with these. Messages name the file (and line) as
+// everywhere in talus.
 #pragma once
 #include <filesystem>
 #include <map>
@@ -22,7 +23,11 @@ inline constexpr const char* kRunLog = "run.log";
 inline constexpr const char* kIndex = "index.html";
 inline constexpr const char* kFigures = "figures";
 inline constexpr const char* kTimeseries = "timeseries.csv";
+inline constexpr const char* kTimeseriesSto = "timeseries.sto";
+inline constexpr const char* kPoses = "poses.csv";
 inline constexpr const char* kModel = "model.json";
+// only in a folder checked by `talus check` (its reports); never in the manifest's file list
+inline constexpr const char* kCheckFolder = ".check";
 
 // "<study>/<case>", the case's folder relative to the run folder
 std::string case_dir(const std::string& study, const std::string& id);
@@ -33,7 +38,7 @@ struct CostRow {
   double horizon_s = 0.0;
   std::map<std::string, double> counters;  // every numeric column but horizon_s (wall_s included)
 };
-// the rows of cost.csv's text; ConfigError naming file:line when malformed
+// the rows of cost.csv's text (io::parse_text_csv); ConfigError naming file:line when malformed
 std::vector<CostRow> parse_cost_csv(const std::string& text, const std::string& file_name);
 std::vector<CostRow> read_cost_csv(const std::filesystem::path& file);
 // cost.csv from the manifest's "cost" entries (study, case, horizon_s, counters, wall_s, status)
@@ -41,5 +46,54 @@ std::string cost_csv(const nlohmann::json& cost);
 
 // a case's timeseries.csv (io::read_csv)
 Table read_timeseries(const std::filesystem::path& run_dir, const std::string& case_dir);
+
+// an OpenSim storage file (timeseries.sto, *.mot): the header lines before `endheader`, then a
+// tab-separated table with a "time" column. ConfigError naming the file when there is no
+// `endheader` line, no "time" column or a malformed row (file:line counted after endheader).
+struct Storage {
+  std::vector<std::string> header;  // the lines before `endheader`, without line ends
+  Table table;
+};
+Storage read_storage(const std::filesystem::path& file);
+
+// --- manifest.json's cases ---------------------------------------------------
+struct CaseEntry {
+  std::string id;      // "study/case"
+  std::string dir;     // its folder, relative to the run folder (the manifest's "dir", else case_dir())
+  std::string status;  // "ok" | "failed" | ... ("" if the manifest has none)
+  nlohmann::json entry;              // the manifest's object
+  nlohmann::json::json_pointer ptr;  // where it sits in manifest.json
+  bool has_solver = false;           // the entry has "solver": {"rtol", "atol"}
+  double solver_rtol = 1e-10, solver_atol = 1e-10;
+};
+
+struct RunFolder {
+  std::filesystem::path root;
+  JsonDoc manifest;
+  std::vector<CaseEntry> cases;  // manifest order
+  const CaseEntry* find(const std::string& id) const;
+};
+
+// reads ROOT/manifest.json and its case list: every case an object with non-empty "study" and
+// "case" strings, listed once, its "dir" (if given) a folder inside the run folder.
+// MissingInputError if ROOT or its manifest is missing, ConfigError "file:line:col: /cases/i/..." otherwise
+RunFolder read_run_folder(const std::filesystem::path& root);
+
+// every regular file and symbolic link below `dir` (links not followed), relative to it, sorted;
+// leaves out hidden top-level entries (RUN/.check/, staging folders of an unfinished run)
+std::vector<std::string> files_below(const std::filesystem::path& dir);
+
+// a run folder's files, split by owner: per case (relative to its case folder; a file of nested
+// case folders belongs to the innermost) and the run's own (relative to the run folder)
+struct FileSets {
+  std::map<std::string, std::vector<std::string>> by_case;  // case id -> files (every case has an entry)
+  std::vector<std::string> run;
+};
+FileSets split_files(const RunFolder& rf);
+
+// true if talus may replace `dir` with a run or a baseline: it does not exist, is an empty folder,
+// or holds a manifest.json written by talus ({"program": {"name": "talus"}}). Otherwise false, and
+// `why` (if given) says what it is ("is a symbolic link", "holds files but no manifest.json: ...").
+bool is_talus_folder(const std::filesystem::path& dir, std::string* why = nullptr);
 
 }  // namespace talus::io::run_folder

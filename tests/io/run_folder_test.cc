@@ -1,8 +1,12 @@
 // The run folder's cost.csv: what the writer writes the reader reads back, every counter and the
-// status; a malformed file is refused naming the file and the line.
+// status; a malformed file is refused naming the file and the line. Text CSV cells, OpenSim storage
+// files, the manifest's case list, the run's files by case, and which folders talus may replace.
 #include <gtest/gtest.h>
 
+#include <functional>
+
 #include "io/run_folder.h"
+#include "tests/io/test_util.h"
 
 namespace rf = talus::io::run_folder;
 using nlohmann::json;
@@ -50,4 +54,102 @@ TEST(RunFolder, MalformedCostCsvNamesFileAndLine) {
   } catch (const talus::ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("RUN/cost.csv:1: expected the columns"), std::string::npos) << e.what();
   }
+}
+
+namespace {
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const talus::Error& e) {
+    return e.what();
+  }
+  return "no error";
+}
+}  // namespace
+
+TEST(TextCsv, QuotedCellsAndLineNumbers) {
+  const auto t = talus::io::parse_text_csv("id,text\n\na,\"x, y\"\nb,\"say \"\"hi\"\"\nover two lines\"\nc,3\n", "t.csv");
+  ASSERT_EQ(t.columns, (std::vector<std::string>{"id", "text"}));
+  ASSERT_EQ(t.rows.size(), 3u);
+  EXPECT_EQ(t.rows[0][1], "x, y");
+  EXPECT_EQ(t.rows[1][1], "say \"hi\"\nover two lines");
+  EXPECT_EQ(t.lines, (std::vector<int>{3, 4, 6}));  // a blank line is no row; a quoted line break counts
+  EXPECT_NE(error_of([] { talus::io::parse_text_csv("a,b\n1,\"2\n3,4\n", "t.csv"); }).find("t.csv:2: a quoted cell is not closed"),
+            std::string::npos);
+  EXPECT_NE(error_of([] { talus::io::parse_text_csv("a,b\n\n1,2,3\n", "t.csv"); }).find("t.csv:3: expected 2 cells, got 3"),
+            std::string::npos);
+  double v = 0;
+  EXPECT_TRUE(talus::io::parse_number("-1.5e3", v));
+  EXPECT_EQ(v, -1500.0);
+  EXPECT_FALSE(talus::io::parse_number("1.5 m", v));
+  EXPECT_FALSE(talus::io::parse_number("", v));
+}
+
+TEST(RunFolder, StorageHeaderAndTable) {
+  talus::io::test::ScratchDir d;
+  talus::io::write_file(d / "a.sto", "name\r\nnRows=2\r\nendheader\r\ntime\tx\n0\t1.5\n0.5\t-2\n");
+  const rf::Storage s = rf::read_storage(d / "a.sto");
+  EXPECT_EQ(s.header, (std::vector<std::string>{"name", "nRows=2"}));
+  EXPECT_EQ(s.table.columns, (std::vector<std::string>{"time", "x"}));
+  EXPECT_EQ(s.table.series("x"), (std::vector<double>{1.5, -2.0}));
+  talus::io::write_file(d / "b.sto", "name\ntime\tx\n0\t1\n");
+  EXPECT_NE(error_of([&] { rf::read_storage(d / "b.sto"); }).find("b.sto: no \"endheader\" line"), std::string::npos);
+  talus::io::write_file(d / "c.sto", "endheader\nt\tx\n0\t1\n");
+  EXPECT_NE(error_of([&] { rf::read_storage(d / "c.sto"); }).find("c.sto: no \"time\" column"), std::string::npos);
+}
+
+TEST(RunFolder, ManifestCasesAndFilesByCase) {
+  talus::io::test::ScratchDir d;
+  talus::io::write_file(d / "manifest.json",
+                        R"({"cases": [{"study": "s", "case": "a", "status": "ok", "solver": {"rtol": 1e-8, "atol": 1e-9}},
+                                      {"study": "s", "case": "b", "dir": "s/b"}]})");
+  talus::io::write_file(d / "s/a/timeseries.csv", "t\n0\n");
+  talus::io::write_file(d / "s/b/poses.csv", "t\n0\n");
+  talus::io::write_file(d / "cost.csv", "");
+  talus::io::write_file(d / ".check/check.json", "{}");
+  const rf::RunFolder r = rf::read_run_folder(d.path);
+  ASSERT_EQ(r.cases.size(), 2u);
+  EXPECT_EQ(r.cases[0].id, "s/a");
+  EXPECT_EQ(r.cases[0].status, "ok");
+  EXPECT_TRUE(r.cases[0].has_solver);
+  EXPECT_EQ(r.cases[0].solver_rtol, 1e-8);
+  EXPECT_FALSE(r.cases[1].has_solver);
+  ASSERT_NE(r.find("s/b"), nullptr);
+  EXPECT_EQ(r.find("s/c"), nullptr);
+  const rf::FileSets f = rf::split_files(r);
+  EXPECT_EQ(f.by_case.at("s/a"), (std::vector<std::string>{"timeseries.csv"}));
+  EXPECT_EQ(f.by_case.at("s/b"), (std::vector<std::string>{"poses.csv"}));
+  EXPECT_EQ(f.run, (std::vector<std::string>{"cost.csv", "manifest.json"}));  // .check/ left out
+
+  talus::io::write_file(d / "manifest.json", "{\"cases\": [{\"study\": \"s\", \"case\": \"a\", \"dir\": \"../x\"}]}");
+  EXPECT_NE(error_of([&] { rf::read_run_folder(d.path); }).find("manifest.json:1:47: /cases/0/dir: expected a folder inside the run folder"),
+            std::string::npos)
+      << error_of([&] { rf::read_run_folder(d.path); });
+  talus::io::write_file(d / "manifest.json", "{\"cases\": [{\"study\": \"s\", \"case\": \"a\"}, {\"study\": \"s\", \"case\": \"a\"}]}");
+  EXPECT_NE(error_of([&] { rf::read_run_folder(d.path); }).find("/cases/1: case s/a listed twice"), std::string::npos);
+  EXPECT_NE(error_of([&] { rf::read_run_folder(d / "none"); }).find("no such run folder"), std::string::npos);
+}
+
+TEST(RunFolder, IsTalusFolder) {
+  talus::io::test::ScratchDir d;
+  std::string why;
+  EXPECT_TRUE(rf::is_talus_folder(d / "absent", &why));
+  std::filesystem::create_directory(d / "empty");
+  EXPECT_TRUE(rf::is_talus_folder(d / "empty", &why));
+  talus::io::write_file(d / "talus/manifest.json", R"({"program": {"name": "talus"}})");
+  EXPECT_TRUE(rf::is_talus_folder(d / "talus", &why));
+  talus::io::write_file(d / "other/manifest.json", R"({"program": {"name": "other"}})");
+  EXPECT_FALSE(rf::is_talus_folder(d / "other", &why));
+  EXPECT_NE(why.find("not written by talus"), std::string::npos) << why;
+  talus::io::write_file(d / "photos/a.jpg", "x");
+  EXPECT_FALSE(rf::is_talus_folder(d / "photos", &why));
+  EXPECT_NE(why.find("holds files but no manifest.json"), std::string::npos) << why;
+  talus::io::write_file(d / "broken/manifest.json", "{");
+  EXPECT_FALSE(rf::is_talus_folder(d / "broken", &why));
+  EXPECT_NE(why.find("cannot read"), std::string::npos) << why;
+  EXPECT_FALSE(rf::is_talus_folder(d / "photos/a.jpg", &why));
+  EXPECT_NE(why.find("not a folder"), std::string::npos) << why;
+  std::filesystem::create_directory_symlink(d / "talus", d / "link");
+  EXPECT_FALSE(rf::is_talus_folder(d / "link", &why));
+  EXPECT_NE(why.find("symbolic link"), std::string::npos) << why;
 }
