@@ -518,7 +518,7 @@ FigureSpec fig19(const RunData& run) {
               "between them, the two joint axes projected onto the x-z plane (drawn 0.1 m long; the talocrural axis runs "
               "almost mediolaterally, so its projection is short), the main foot's centre of mass (dot) and, light grey, "
               "the leg and the foot; equal scales on both axes. This geometry is not printed in the "
-              "paper (its Fig. 9 only draws it); SPEC \u00a72 fixes it.";
+              "paper (its Fig. 9 only draws it); the model file experiments/models/foot_leg.json fixes it.";
   return f;
 }
 

@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "io/errors.h"
+#include "io/io.h"
 #include "reports/report.h"
 #include "tests/reports/fixture.h"
 #include "tests/reports/test_util.h"
@@ -248,28 +249,17 @@ TEST(ReportCases, LongSeriesAreDecimatedKeepingExtremaAndTheCaptionSaysSo) {
   EXPECT_NE(slurp(dir / "index.html").find("are decimated for plotting"), std::string::npos);
   // the extremes survive: the CSV's largest vz equals the time series' largest vz
   // (read back from the figure's CSV, panel (e))
-  std::string csv = slurp(dir / "figures/fig12-free-motion-velocity-acceleration.csv");
-  std::string ts = slurp(dir / "free-motion/classical/timeseries.csv");
+  const talus::io::TextTable fig = talus::io::parse_text_csv(
+      slurp(dir / "figures/fig12-free-motion-velocity-acceleration.csv"), "fig12-free-motion-velocity-acceleration.csv");
+  const talus::io::Table ts = talus::io::read_csv(dir / "free-motion/classical/timeseries.csv");
   double ts_max = -1e300, csv_max = -1e300;
-  {
-    std::istringstream in(ts);
-    std::string line;
-    std::getline(in, line);
-    while (std::getline(in, line)) {
-      std::vector<std::string> cells;
-      std::stringstream ls(line);
-      std::string c;
-      while (std::getline(ls, c, ',')) cells.push_back(c);
-      ts_max = std::max(ts_max, std::stod(cells[6]));
-    }
-  }
-  {
-    std::istringstream in(csv);
-    std::string line;
-    while (std::getline(in, line))
-      if (line.rfind("(e) velocity superoinferior,", 0) == 0 && line.find(",classical universal joint,") != std::string::npos)
-        csv_max = std::max(csv_max, std::stod(line.substr(line.rfind(',') + 1)));
-  }
+  for (const auto& row : ts.rows) ts_max = std::max(ts_max, row[6]);  // vz
+  const int panel = fig.column("panel"), series = fig.column("series"), y = fig.column("y");
+  ASSERT_TRUE(panel >= 0 && series >= 0 && y >= 0);
+  for (const auto& row : fig.rows)
+    if (row[static_cast<size_t>(panel)] == "(e) velocity superoinferior" &&
+        row[static_cast<size_t>(series)] == "classical universal joint")
+      csv_max = std::max(csv_max, std::stod(row[static_cast<size_t>(y)]));
   EXPECT_NEAR(csv_max, ts_max, 1e-8 * std::fabs(ts_max));
 }
 

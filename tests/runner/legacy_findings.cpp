@@ -6,6 +6,7 @@
 #include <optional>
 
 #include "io/io.h"
+#include "io/run_folder.h"
 
 namespace talus::testing::legacy {
 
@@ -198,21 +199,12 @@ json evaluate_findings(const fs::path& run) {
   {
     std::optional<double> nfe[3][2];  // free, rom, rom-damped x classical, modified
     if (fs::exists(run / "cost.csv")) {
-      const std::string text = io::read_file(run / "cost.csv");
-      size_t pos = text.find('\n') + 1;
-      while (pos < text.size()) {
-        const size_t end = text.find('\n', pos);
-        const std::string line = text.substr(pos, end - pos);
-        pos = end == std::string::npos ? text.size() : end + 1;
-        std::vector<std::string> f;
-        size_t a = 0;
-        for (size_t b; (b = line.find(',', a)) != std::string::npos; a = b + 1) f.push_back(line.substr(a, b - a));
-        f.push_back(line.substr(a));
-        if (f.size() < 12 || std::stod(f[2]) != 1.0 || f[11] != "ok") continue;
-        const int row = f[0] == "free-motion" ? 0 : f[1].find("damped") != std::string::npos ? 2 : 1;
-        if (f[0] != "free-motion" && f[0] != "range-of-motion") continue;
-        const int col = f[1].rfind("classical", 0) == 0 ? 0 : f[1].rfind("modified", 0) == 0 ? 1 : -1;
-        if (col >= 0) nfe[row][col] = std::stod(f[3]) + std::stod(f[4]);
+      for (const io::run_folder::CostRow& r : io::run_folder::read_cost_csv(run / "cost.csv")) {
+        if (r.horizon_s != 1.0 || r.status != "ok") continue;
+        const int row = r.study == "free-motion" ? 0 : r.id.find("damped") != std::string::npos ? 2 : 1;
+        if (r.study != "free-motion" && r.study != "range-of-motion") continue;
+        const int col = r.id.rfind("classical", 0) == 0 ? 0 : r.id.rfind("modified", 0) == 0 ? 1 : -1;
+        if (col >= 0) nfe[row][col] = r.counters.at("nfe") + r.counters.at("nfe_ls");
       }
     }
     if (nfe[0][0] && nfe[0][1] && nfe[1][0] && nfe[1][1]) {
