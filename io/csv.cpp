@@ -102,19 +102,17 @@ class CsvParser {
     return n;
   }
 
+  // the header's cells are split and unquoted as in every CSV of talus (parse_text_csv), then trimmed
   void header(std::string_view text) {
+    std::vector<std::string> names{std::string()};
+    if (!trim(text).empty()) names = parse_text_csv(text, file_).columns;
     std::unordered_set<std::string> seen;
-    size_t start = 0;
-    while (true) {
-      const size_t comma = text.find(',', start);
-      std::string name(trim(text.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start)));
-      if (name.size() >= 2 && name.front() == '"' && name.back() == '"') name = name.substr(1, name.size() - 2);
+    for (const std::string& cell : names) {
+      std::string name(trim(cell));
       if (name.empty())
         fail(1, "column " + std::to_string(table_.columns.size() + 1) + ": expected a column name, got an empty one");
       if (!seen.insert(name).second) fail(1, "expected unique column names, got '" + printable(name) + "' twice");
       table_.columns.push_back(std::move(name));
-      if (comma == std::string_view::npos) break;
-      start = comma + 1;
     }
   }
 

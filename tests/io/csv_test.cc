@@ -55,6 +55,9 @@ TEST(Csv, AcceptsCrLfSpacesAndNoFinalNewline) {
   EXPECT_EQ(t.rows[1][0], 3.0);
   EXPECT_EQ(parse_csv("a\n1\n\n\n", "t.csv").rows.size(), 1u);  // trailing blank lines
   EXPECT_EQ(parse_csv("a,b\n", "t.csv").rows.size(), 0u);
+  // header names are quoted as in text tables (io::parse_text_csv)
+  EXPECT_EQ(parse_csv("\"a,b\", \"say \"\"c\"\"\"\n1,2\n", "t.csv").columns, (std::vector<std::string>{"a,b", "say \"c\""}));
+  EXPECT_EQ(csv_error("t,\"x\n"), "t.csv:1: a quoted cell is not closed");
 }
 
 TEST(Csv, UnderflowIsAValueOverflowIsAnError) {
