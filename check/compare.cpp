@@ -42,7 +42,7 @@ std::vector<std::string> table_key(const TextTable& t) {
     if (t.column(k) >= 0) key.push_back(k);
   return key;
 }
-// "free-motion/classical" (key cells joined by '/'), or "#<row number>" without key columns
+// "<study>/<case>" (key cells joined by '/'), or "#<row number>" without key columns
 std::string row_key(const TextTable& t, size_t row, const std::vector<std::string>& key) {
   if (key.empty()) return "#" + std::to_string(row + 1);
   std::string k;
