@@ -1,4 +1,5 @@
-// Numeric CSV tables: one header line of column names, then rows of numbers (std::from_chars).
+// CSV tables (io.h): numeric ones (one header line of column names, then rows of numbers,
+// std::from_chars) and tables of text cells with RFC 4180 quoting.
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -101,19 +102,17 @@ class CsvParser {
     return n;
   }
 
+  // the header's cells are split and unquoted as in every CSV of talus (parse_text_csv), then trimmed
   void header(std::string_view text) {
+    std::vector<std::string> names{std::string()};
+    if (!trim(text).empty()) names = parse_text_csv(text, file_).columns;
     std::unordered_set<std::string> seen;
-    size_t start = 0;
-    while (true) {
-      const size_t comma = text.find(',', start);
-      std::string name(trim(text.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start)));
-      if (name.size() >= 2 && name.front() == '"' && name.back() == '"') name = name.substr(1, name.size() - 2);
+    for (const std::string& cell : names) {
+      std::string name(trim(cell));
       if (name.empty())
         fail(1, "column " + std::to_string(table_.columns.size() + 1) + ": expected a column name, got an empty one");
       if (!seen.insert(name).second) fail(1, "expected unique column names, got '" + printable(name) + "' twice");
       table_.columns.push_back(std::move(name));
-      if (comma == std::string_view::npos) break;
-      start = comma + 1;
     }
   }
 
@@ -203,6 +202,81 @@ Table read_csv(const std::filesystem::path& path) {
   }
   if (!carry.empty()) parser.line(carry);
   return parser.finish();
+}
+
+int TextTable::column(std::string_view name) const {
+  for (size_t i = 0; i < columns.size(); ++i)
+    if (columns[i] == name) return static_cast<int>(i);
+  return -1;
+}
+
+TextTable parse_text_csv(std::string_view text, const std::string& file) {
+  std::vector<std::vector<std::string>> records;
+  std::vector<int> starts;
+  std::vector<std::string> row;
+  std::string cell;
+  bool quoted = false, any = false;
+  int line = 1, record_line = 1, quote_line = 1;
+  auto end_row = [&] {
+    row.push_back(cell);
+    cell.clear();
+    if (!(row.size() == 1 && row[0].empty() && !any)) {  // a blank line is no row
+      records.push_back(std::move(row));
+      starts.push_back(record_line);
+    }
+    row.clear();
+    any = false;
+  };
+  for (size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (quoted) {
+      if (c == '"' && i + 1 < text.size() && text[i + 1] == '"') {
+        cell += '"';
+        ++i;
+      } else if (c == '"') {
+        quoted = false;
+      } else {
+        if (c == '\n') ++line;
+        cell += c;
+      }
+      continue;
+    }
+    if (c == '"') {
+      quoted = true;
+      any = true;
+      quote_line = line;
+    } else if (c == ',') {
+      row.push_back(cell);
+      cell.clear();
+      any = true;
+    } else if (c == '\n') {
+      end_row();
+      record_line = ++line;
+    } else if (c != '\r') {
+      cell += c;
+      any = true;
+    }
+  }
+  if (quoted) throw ConfigError(file + ":" + std::to_string(quote_line) + ": a quoted cell is not closed");
+  if (!cell.empty() || !row.empty() || any) end_row();
+  if (records.empty()) throw ConfigError(file + ":1: empty table (expected a header line)");
+  TextTable t;
+  t.columns = std::move(records.front());
+  for (size_t i = 1; i < records.size(); ++i) {
+    if (records[i].size() != t.columns.size())
+      throw ConfigError(file + ":" + std::to_string(starts[i]) + ": expected " + std::to_string(t.columns.size()) +
+                        " cells, got " + std::to_string(records[i].size()));
+    t.rows.push_back(std::move(records[i]));
+    t.lines.push_back(starts[i]);
+  }
+  return t;
+}
+
+bool parse_number(const std::string& cell, double& value) {
+  if (cell.empty()) return false;
+  char* end = nullptr;
+  value = std::strtod(cell.c_str(), &end);
+  return end == cell.c_str() + cell.size();
 }
 
 }  // namespace talus::io
