@@ -16,6 +16,7 @@
 #include "io/io.h"
 #include "render/render.h"
 #include "reports/report.h"
+#include "runner/limits.h"
 #include "runner/merge.h"
 #include "runner/run.h"
 
@@ -58,10 +59,19 @@ struct RunArgs {
   std::vector<std::string> studies, cases;
   bool no_render = false, no_video = false, no_cost = false, no_progress = false;
   int jobs = 0;
+  long max_rows = runner::RunLimits{}.max_rows, max_memory_mb = 0, max_disk_mb = 0;
 };
 
 int do_run(const RunArgs& a) {
   spdlog::set_level(spdlog::level::from_str(a.log_level));
+  // from the first moment: an interrupt in any phase (validate, simulate, cost, findings, render,
+  // report, publish) exits 130 and leaves the previous run untouched
+  io::install_signal_handlers();
+  auto stop_if_interrupted = [](const std::string& phase, const fs::path& out) {
+    if (io::interrupted())
+      throw InterruptedError("interrupted during " + phase + "; the previous contents of " + out.string() +
+                             " are untouched");
+  };
   const fs::path exp_path = a.experiment.empty() ? default_experiment() : fs::path(a.experiment);
   // everything is validated before any work: the experiment, every case's model, render settings
   const runner::Experiment ex = runner::load_experiment(exp_path);
@@ -83,27 +93,38 @@ int do_run(const RunArgs& a) {
   }
   if (runner::select_cases(ex, opt).empty()) throw UsageError("no case of " + exp_path.string() + " matches --study/--case/--shard");
   const fs::path out = a.out.empty() ? fs::path("runs") / ex.name : fs::path(a.out);
+  io::fault_point("validate");
+  runner::RunLimits limits;
+  limits.max_rows = a.max_rows;
+  limits.max_memory_bytes = static_cast<std::uintmax_t>(a.max_memory_mb) << 20;
+  limits.max_disk_bytes = static_cast<std::uintmax_t>(a.max_disk_mb) << 20;
+  const std::string estimate = runner::check_limits(runner::select_cases(ex, opt), limits, fs::absolute(out).parent_path());
+  stop_if_interrupted("validation", out);
 
-  io::install_signal_handlers();
-  io::StagedRun staged(out);
+  io::StagedRun staged(out);  // refuses (73) a folder that is neither empty nor talus's
   LogCapture log;
   spdlog::info("talus {}: {} -> {}", TALUS_VERSION, exp_path.string(), out.string());
+  spdlog::debug("{}", estimate);
   const runner::RunSummary sum = runner::run_experiment(ex, staged.dir(), opt);
   spdlog::info("{} cases, {} failed, numerics {:.3f} s wall", sum.cases, sum.failed, sum.numerics_wall_s);
-  if (io::interrupted()) throw InterruptedError("interrupted; the previous contents of " + out.string() + " are untouched");
+  stop_if_interrupted("the simulations", out);
   if (!a.no_render) {
     render::RenderRequest req;
     req.gl = a.gl;
     req.video = !a.no_video;
+    io::fault_point("render");
     nlohmann::json info = render::render_run(staged.dir(), ex.render, req);
-    nlohmann::json manifest = nlohmann::json::parse(io::read_file(staged.dir() / "manifest.json"));
+    nlohmann::json manifest = io::JsonDoc::load(staged.dir() / "manifest.json").root();
     manifest["render"] = info;
     io::write_file(staged.dir() / "manifest.json", manifest.dump(2) + "\n");
   }
-  if (io::interrupted()) throw InterruptedError("interrupted; the previous contents of " + out.string() + " are untouched");
+  stop_if_interrupted("rendering", out);
+  io::fault_point("report");
   reports::write_report(staged.dir());
+  stop_if_interrupted("the report", out);
   log.write(staged.dir() / "run.log");
-  staged.commit();
+  io::fault_point("publish");
+  staged.commit();  // checks for an interrupt once more before the swap
   std::printf("%s: %d cases (%d failed), report %s\n", out.string().c_str(), sum.cases, sum.failed,
               (out / "index.html").string().c_str());
   return sum.failed ? kExitPartial : kExitOk;
@@ -138,6 +159,12 @@ void register_run_commands(CLI::App& app, cli::Context& ctx) {
   run->add_option("--case", a->cases, "run only this case, as ID or STUDY/ID (repeatable)");
   run->add_option("--jobs,-j", a->jobs, "cases run in parallel (default: the machine's cores)");
   run->add_option("--shard", a->shard, "run the K-th of N disjoint slices of the cases, as K/N");
+  run->add_option("--max-rows", a->max_rows, "refuse a case of more reporting instants than this (default 5000000)")
+      ->check(CLI::PositiveNumber);
+  run->add_option("--max-memory-mb", a->max_memory_mb, "refuse a run whose results would need more memory (default: half the machine's)")
+      ->check(CLI::PositiveNumber);
+  run->add_option("--max-disk-mb", a->max_disk_mb, "refuse a run that would write more (default: the free space of the output's disk)")
+      ->check(CLI::PositiveNumber);
   run->add_flag("--no-render", a->no_render, "skip snapshots and videos");
   run->add_flag("--no-video", a->no_video, "render snapshots but no videos");
   run->add_flag("--no-cost", a->no_cost, "skip the cost runs");
@@ -158,6 +185,7 @@ void register_run_commands(CLI::App& app, cli::Context& ctx) {
                                                   "sums in its manifest.json");
   verify->add_option("run_dir", *dir, "run folder")->required();
   verify->callback([dir, &ctx] {
+    for (const std::string& line : io::restore_previous_run(*dir)) std::fprintf(stderr, "talus: %s\n", line.c_str());
     const bool ok = io::verify_run(*dir);
     std::printf("%s: %s\n", dir->c_str(), ok ? "all files match the manifest" : "files differ from the manifest");
     ctx.exit_code = ok ? kExitOk : 1;

@@ -23,6 +23,7 @@ T* check_ptr(T* p, const char* call) {
 
 int rhs_callback(sunrealtype t, N_Vector y, N_Vector ydot, void* user) {
   auto* self = static_cast<CvodeIntegrator*>(user);
+  if (self->stop_requested()) return -1;  // unrecoverable: CVode returns CV_RHSFUNC_FAIL at once
   return self->rhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
 }
 

@@ -54,6 +54,10 @@ class CvodeIntegrator {
 
   // the right-hand side, also used to evaluate accelerations at output instants; returns 0 or 1
   int rhs(double t, const double* y, double* ydot);
+  // a predicate polled at every RHS evaluation of advance_to: once it returns true, CVODE stops
+  // (its RHS fails unrecoverably) and advance_to throws SolverError, however long the interval
+  void set_stop(bool (*stop)()) { stop_ = stop; }
+  bool stop_requested() const { return stop_ != nullptr && stop_(); }
 
  private:
   struct Impl;
@@ -62,6 +66,7 @@ class CvodeIntegrator {
   int n_;
   double t_ = 0.0;
   long bad_states_ = 0;
+  bool (*stop_)() = nullptr;
   State state_;
   Eigen::VectorXd vdot_, lambda_;
 };

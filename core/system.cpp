@@ -73,6 +73,12 @@ SolveStatus System::accelerations(const State& s, Eigen::VectorXd& vdot, Eigen::
     minv_Dt_.middleRows<3>(6 * k) = D_.middleCols<3>(6 * k).transpose() / b.mass;
     minv_Dt_.middleRows<3>(6 * k + 3).noalias() = Jinv * D_.middleCols<3>(6 * k + 3).transpose();
   }
+  if (nc_ == 0) {  // free bodies: no multipliers, and no pivots to compare
+    last_rcond_ = 1.0;
+    lambda.resize(0);
+    vdot = minv_g_;
+    return SolveStatus::kOk;
+  }
   // right-hand side of the acceleration equations with Baumgarte stabilization
   rhs_.resize(nc_);
   rhs_.noalias() = D_ * minv_g_;

@@ -14,6 +14,7 @@ enum ExitCode : int {
   kExitData = 65,        // bad experiment / model / mesh data
   kExitNoInput = 66,     // an input file is missing or unreadable
   kExitSoftware = 70,    // internal error
+  kExitOsErr = 71,       // out of memory or another system resource (threads)
   kExitCantCreate = 73,  // output folder cannot be created
   kExitIo = 74,          // I/O error while writing (disk full, ...)
   kExitInterrupted = 130,  // stopped by SIGINT/SIGTERM; previous results untouched
@@ -52,6 +53,11 @@ struct IoError : Error {
 struct InterruptedError : Error {
   using Error::Error;
   int exit_code() const override { return kExitInterrupted; }
+};
+// a run that would exceed a limit (rows, memory, disk): refused before any work, like bad data
+struct LimitError : Error {
+  using Error::Error;
+  int exit_code() const override { return kExitData; }
 };
 // bad command line
 struct UsageError : Error {

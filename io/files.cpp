@@ -14,6 +14,7 @@
 #include <openssl/evp.h>
 
 #include "io/io.h"
+#include "io/paths.h"
 
 namespace fs = std::filesystem;
 
@@ -104,11 +105,12 @@ void read_chunks(const fs::path& path, SizeHint size_hint, Chunk chunk) {
   auto fail = [&](int err) {
     throw MissingInputError("cannot read " + path.string() + ": " + std::strerror(err));
   };
+  check_input_file(path);  // a FIFO or device is refused before open() could block on it
   Fd fd(::open(path.c_str(), O_RDONLY | O_CLOEXEC));
   if (fd.fd < 0) fail(errno);
   struct stat st {};
   if (::fstat(fd.fd, &st) != 0) fail(errno);
-  if (S_ISDIR(st.st_mode)) fail(EISDIR);
+  if (!S_ISREG(st.st_mode)) fail(S_ISDIR(st.st_mode) ? EISDIR : EINVAL);
   if (S_ISREG(st.st_mode) && st.st_size > 0) size_hint(static_cast<size_t>(st.st_size));
   std::unique_ptr<char[]> buf(new char[1 << 16]);
   for (;;) {

@@ -89,6 +89,11 @@ bool verify_run(const std::filesystem::path& dir);
 // on filesystems without RENAME_EXCHANGE). Returns what it did, one line per folder.
 // Not called automatically: a pid names a process on this host only (shared filesystems!).
 std::vector<std::string> recover_stale_runs(const std::filesystem::path& target);
+// the safe half of recover_stale_runs, called by every StagedRun and by `talus verify`: if
+// `target` does not exist but a complete `.NAME.old-PID` of a process that is gone does (a crash
+// between the two renames of the fallback commit), renames it back to `target`. Returns what it
+// did (empty or one line).
+std::vector<std::string> restore_previous_run(const std::filesystem::path& target);
 
 // --- signals -----------------------------------------------------------------
 // SIGINT/SIGTERM set a flag instead of killing the process; long loops poll interrupted()
@@ -96,5 +101,10 @@ void install_signal_handlers();
 bool interrupted();
 // resets the flag (tests; a program that goes on after handling an interruption)
 void clear_interrupted();
+// fault injection for the adversarial tests (README "Nothing lost"): when the environment
+// variable TALUS_FAULT_AT is `PHASE`, `PHASE:int`, `PHASE:term` or `PHASE:kill`, the process
+// sends itself SIGINT, SIGTERM or SIGKILL on reaching that phase (validate, simulate, cost,
+// findings, render, report, publish); otherwise nothing
+void fault_point(const char* phase);
 
 }  // namespace talus::io

@@ -20,6 +20,7 @@
 #include <algorithm>
 
 #include "io/io.h"
+#include "io/paths.h"
 
 using nlohmann::json;
 
@@ -472,6 +473,10 @@ std::string json_quote(const std::string& s) {
 JsonDoc JsonDoc::parse(std::string text, std::string file_name) {
   JsonDoc doc;
   doc.file_ = std::move(file_name);
+  // nlohmann's lexer takes a NUL byte for the end of the input, which would accept anything
+  // after it: JSON text never holds one (RFC 8259), so it is refused where it is
+  if (const size_t nul = text.find('\0'); nul != std::string::npos)
+    throw ConfigError(loc(doc.file_, line_col(text, nul)) + ": expected JSON text, got a NUL byte");
   Builder b(doc.root_);
   const bool ok = json::sax_parse(text, &b, json::input_format_t::json, /*strict=*/true);
 
@@ -527,6 +532,7 @@ JsonDoc JsonDoc::parse(std::string text, std::string file_name) {
 }
 
 JsonDoc JsonDoc::load(const std::filesystem::path& path) {
+  check_input_file(path, max_input_bytes());
   return parse(read_file(path), path.string());
 }
 

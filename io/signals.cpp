@@ -5,6 +5,8 @@
 
 #include <atomic>
 #include <csignal>
+#include <cstdlib>
+#include <string>
 
 #include "io/io.h"
 
@@ -48,6 +50,15 @@ void install_signal_handlers() {
 }
 
 bool interrupted() { return g_signals.load() != 0; }
+
+void fault_point(const char* phase) {
+  static const char* const spec = std::getenv("TALUS_FAULT_AT");
+  if (spec == nullptr) return;
+  const std::string s(spec), p(phase);
+  if (s == p || s == p + ":int") ::raise(SIGINT);
+  else if (s == p + ":term") ::raise(SIGTERM);
+  else if (s == p + ":kill") ::raise(SIGKILL);
+}
 
 void clear_interrupted() { g_signals.store(0); }
 

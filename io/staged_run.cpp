@@ -14,6 +14,7 @@
 #include <map>
 
 #include "io/io.h"
+#include "io/paths.h"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -61,6 +62,10 @@ StagedRun::StagedRun(fs::path target) : target_(normalized_target(target)) {
   const fs::path parent = target_.parent_path();
   const std::string name = target_.filename().string();
   std::error_code ec;
+  // a previous run left only as `.NAME.old-PID` by a crash between the two renames comes back first
+  for (const std::string& line : restore_previous_run(target_)) std::fprintf(stderr, "talus: %s\n", line.c_str());
+  // nothing that is not talus's is ever replaced (refused before any work)
+  check_replaceable_folder(target_, "output folder");
   fs::create_directories(parent, ec);
   if (ec || !fs::is_directory(parent))
     throw CantCreateError("cannot create output folder " + target_.string() + ": cannot create " +
@@ -91,6 +96,8 @@ StagedRun::~StagedRun() {
 
 void StagedRun::commit() {
   if (committed_) throw Error("StagedRun::commit called twice for " + target_.string());
+  // an interrupt at any moment before the swap leaves the previous run as it was
+  if (interrupted()) throw InterruptedError("interrupted; the previous contents of " + target_.string() + " are untouched");
   const fs::path parent = target_.parent_path();
   const fs::path old = parent / ("." + target_.filename().string() + ".old-" + std::to_string(::getpid()));
   auto fail = [&](const std::string& what, int err) {
@@ -113,7 +120,9 @@ void StagedRun::commit() {
   }
 
   std::error_code ec;
+  if (interrupted()) throw InterruptedError("interrupted; the previous contents of " + target_.string() + " are untouched");
   if (fs::exists(fs::symlink_status(target_))) {
+    check_replaceable_folder(target_, "output folder");  // it may have changed while the run was written
     fs::remove_all(old, ec);
     // preferred: swap the two folders atomically, so that the target path always holds a
     // complete run (old or new); then move the old one aside and remove it
@@ -182,6 +191,31 @@ std::vector<std::string> recover_stale_runs(const fs::path& target) {
   return done;
 }
 
+std::vector<std::string> restore_previous_run(const fs::path& target) {
+  const fs::path t = normalized_target(target);
+  std::error_code ec;
+  if (fs::exists(fs::symlink_status(t, ec))) return {};
+  const std::string old_prefix = "." + t.filename().string() + ".old-";
+  std::vector<fs::path> found;
+  for (fs::directory_iterator it(t.parent_path(), ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (name.rfind(old_prefix, 0) != 0) continue;
+    const std::string digits = name.substr(old_prefix.size());
+    if (digits.empty() || digits.size() > 9 || digits.find_first_not_of("0123456789") != std::string::npos) continue;
+    const long pid = std::stol(digits);
+    // a live process of that pid may be between its two renames: leave it alone
+    if (pid == ::getpid() || pid_alive(pid)) continue;
+    if (!is_talus_folder(it->path()) || fs::exists(it->path() / kMarker)) continue;
+    found.push_back(it->path());
+  }
+  if (found.empty()) return {};
+  std::sort(found.begin(), found.end());
+  if (::rename(found.back().c_str(), t.c_str()) != 0) return {};
+  sync_dir(t.parent_path());
+  return {"restored " + t.string() + " from " + found.back().string() +
+          " (left by a run that stopped between its two renames)"};
+}
+
 // --- file lists --------------------------------------------------------------------------------
 
 void write_file_list(const fs::path& dir) {
@@ -242,9 +276,16 @@ bool verify_run(const fs::path& dir) {
       continue;
     }
     listed[rel] = true;
-    const fs::path p = dir / relp;
+    fs::path p;
+    try {
+      p = confined_path(dir, rel, doc.where(ptr / "path"));  // no symbolic link on the way
+    } catch (const ConfigError& err) {
+      problem(err.what());
+      ok = false;
+      continue;
+    }
     std::error_code ec;
-    if (!fs::is_regular_file(p, ec)) {
+    if (!fs::is_regular_file(fs::symlink_status(p, ec))) {
       problem(p.string() + ": missing (listed in manifest.json)");
       ok = false;
       continue;
@@ -275,6 +316,20 @@ bool verify_run(const fs::path& dir) {
     if (rel == "manifest.json" || listed.count(rel)) continue;
     problem((dir / rel).string() + ": extra file (not listed in manifest.json)");
     ok = false;
+  }
+  // talus never writes a symbolic link: one in a run folder (to a file or a folder, inside or
+  // outside the run) is reported, never followed
+  std::error_code ec;
+  for (fs::recursive_directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    std::error_code sec;
+    const auto st = it->symlink_status(sec);
+    if (fs::is_symlink(st)) {
+      problem(it->path().string() + ": symbolic link (a run folder written by talus holds none)");
+      ok = false;
+    } else if (!fs::is_regular_file(st) && !fs::is_directory(st)) {
+      problem(it->path().string() + ": special file (a run folder written by talus holds none)");
+      ok = false;
+    }
   }
   return ok;
 }

@@ -1,5 +1,7 @@
 #include "render/gl_renderer.h"
 
+#include <spdlog/spdlog.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -232,7 +234,12 @@ void Renderer::set_target(int width, int height, int msaa) {
   gl_.GetIntegerv(GL_MAX_SAMPLES, &max_samples);
   if (width < 1 || height < 1 || width > max_size || height > max_size)
     throw ConfigError("render: image size " + std::to_string(width) + "x" + std::to_string(height) + " is outside 1.." + std::to_string(max_size));
-  if (msaa > max_samples) throw ConfigError("render: msaa " + std::to_string(msaa) + " exceeds the renderer's " + std::to_string(max_samples));
+  // every value the settings accept (1, 2, 4, 8) works: a renderer with fewer samples draws with
+  // its most (with a warning), instead of failing after the simulations
+  if (msaa > max_samples) {
+    spdlog::warn("render: msaa {} exceeds this renderer's {} samples; drawing with {}", msaa, max_samples, std::max(1, max_samples));
+    msaa = std::max(1, max_samples);
+  }
   free_targets();
   auto make = [&](unsigned& fbo, unsigned& colour, unsigned& depth, int samples) {
     gl_.GenFramebuffers(1, &fbo);

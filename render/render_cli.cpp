@@ -32,7 +32,15 @@ void register_cli(CLI::App& app, cli::Context& ctx) {
     io::install_signal_handlers();  // Ctrl-C stops between frames; each PNG is written whole, a partial video is removed
     RenderRequest req = opt->request;
     req.video = !opt->no_video;
-    const nlohmann::json info = render_run(dir, settings, req);
+    nlohmann::json info;
+    try {
+      io::fault_point("render");
+      info = render_run(dir, settings, req);
+    } catch (const InterruptedError&) {
+      // the frames written whole so far join the file list, so that the folder still verifies
+      io::write_file_list(dir);
+      throw;
+    }
     manifest["render"] = info;
     io::write_file(manifest_file, manifest.dump(2) + "\n");
     io::write_file_list(dir);  // the new frames and videos join the file list with their SHA-256

@@ -5,6 +5,7 @@
 #include <spdlog/spdlog.h>
 
 #include "io/errors.h"
+#include "io/paths.h"
 #include "io/io.h"
 #include "render/case_scene.h"
 #include "render/png_io.h"
@@ -48,7 +49,7 @@ nlohmann::json render_run(const std::filesystem::path& run_dir, const nlohmann::
   int frames = 0, videos = 0;
   Worker worker;  // PNG and video encoding overlap the drawing of the next frame
   auto poll = [&](const std::filesystem::path& where) {
-    if (io::interrupted()) throw Error("interrupted while rendering " + where.string());
+    if (io::interrupted()) throw InterruptedError("interrupted while rendering " + where.string());
   };
   auto save = [&](fs_path path, Image img) {
     poll(path);
@@ -63,7 +64,7 @@ nlohmann::json render_run(const std::filesystem::path& run_dir, const nlohmann::
     const std::string study = c["study"].get<std::string>(), name = c["case"].get<std::string>();
     if (c.value("status", "ok") != "ok") continue;
     if (!selected(request.studies, study) || !selected(request.cases, name)) continue;
-    const std::filesystem::path dir = run_dir / c["dir"].get<std::string>();
+    const std::filesystem::path dir = io::confined_path(run_dir, c["dir"].get<std::string>(), w + "/dir");
     const CaseScene scene(meshes, dir, study + " / " + name);
     const auto frames_dir = dir / "frames";
     std::error_code ec;

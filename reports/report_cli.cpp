@@ -2,10 +2,12 @@
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <string>
 
 #include "io/errors.h"
+#include "io/io.h"
 #include "reports/report.h"
 
 namespace talus::reports {
@@ -17,6 +19,10 @@ void register_cli(CLI::App& app, cli::Context& ctx) {
   sub->add_option("RUN_DIR", *dir, "run folder written by `talus run`")->required();
   sub->callback([dir, &ctx] {
     write_report(*dir);
+    // a committed run lists its files with their SHA-256: the rewritten report joins the list, so
+    // that `talus verify` still passes after `talus report` (and after `talus render`, then report)
+    if (io::JsonDoc::load(std::filesystem::path(*dir) / "manifest.json").root().contains("files"))
+      io::write_file_list(*dir);
     std::printf("report: %s/index.html\n", dir->c_str());
     ctx.exit_code = kExitOk;
   });

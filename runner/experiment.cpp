@@ -1,15 +1,13 @@
 #include "runner/experiment.h"
 
-#include <regex>
 #include <set>
 
+#include "io/paths.h"
 #include "runner/model.h"
 
 namespace talus::runner {
 
 namespace {
-
-const std::regex kIdPattern("^[A-Za-z0-9][A-Za-z0-9._-]*$");
 
 // horizon, reporting step and solver settings: defaults <- study defaults <- case
 void read_settings(ObjectReader& r, CaseSpec& c, std::vector<std::pair<std::string, json>>& overrides) {
@@ -70,6 +68,7 @@ std::vector<const CaseSpec*> Experiment::all_cases() const {
 Experiment load_experiment(const std::filesystem::path& file) {
   Experiment ex;
   ex.file = file;
+  io::check_input_file(file, io::max_input_bytes());  // a regular file of bounded size (README "Limits")
   ex.text = io::read_file(file);
   ex.sha256 = io::sha256_hex(ex.text);
   ex.doc = io::JsonDoc::parse(ex.text, file.string());
@@ -78,6 +77,11 @@ Experiment load_experiment(const std::filesystem::path& file) {
                    {"name", "description", "model", "defaults", "render", "cost", "studies"});
   top.errors().throw_if_any();
   ex.name = top.string("name").value_or("");
+  // the name is the default run folder runs/<name>: one safe path segment
+  if (top.has("name") && top.get("name")->is_string()) {
+    const std::string why = io::name_problem(ex.name, false);
+    if (!why.empty()) top.error("name", why, top.get("name"));
+  }
   top.string("description", false);
   auto model_path = top.string("model");
   if (const json* r = top.get("render")) ex.render = *r;
@@ -116,7 +120,8 @@ Experiment load_experiment(const std::filesystem::path& file) {
       if (!s.ok()) continue;
       StudySpec study;
       auto sid = s.string("id");
-      if (sid && !std::regex_match(*sid, kIdPattern)) { s.error("id", "an identifier of letters, digits, '.', '_' and '-'", s.get("id")); sid.reset(); }
+      // a study id is a folder at the top of the run folder, beside manifest.json & co.
+      if (sid) if (const std::string why = io::name_problem(*sid, true); !why.empty()) { s.error("id", why, s.get("id")); sid.reset(); }
       if (sid && !study_ids.insert(*sid).second) { s.error("id", "a study id not used before", s.get("id")); sid.reset(); }
       study.id = sid.value_or("");
       study.title = s.string("title", false).value_or(study.id);
@@ -137,7 +142,7 @@ Experiment load_experiment(const std::filesystem::path& file) {
           CaseSpec cs = sdefaults;
           auto overrides = s_overrides;
           auto cid = c.string("id");
-          if (cid && !std::regex_match(*cid, kIdPattern)) { c.error("id", "an identifier of letters, digits, '.', '_' and '-'", c.get("id")); cid.reset(); }
+          if (cid) if (const std::string why = io::name_problem(*cid, false); !why.empty()) { c.error("id", why, c.get("id")); cid.reset(); }
           if (cid && !case_ids.insert(*cid).second) { c.error("id", "a case id not used before in this study", c.get("id")); cid.reset(); }
           cs.study = study.id;
           cs.id = cid.value_or("");

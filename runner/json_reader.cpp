@@ -58,7 +58,11 @@ const json* ObjectReader::get(const std::string& key) const {
   return it == v_.end() ? nullptr : &*it;
 }
 std::string ObjectReader::where(const std::string& key) const {
-  return doc_.where(get(key) ? ptr_ / key : ptr_) + (get(key) ? "" : "/" + key);
+  if (get(key)) return doc_.where(ptr_ / key);
+  // a missing key: the place of its object, the pointer of the key ("/model", never "//model")
+  std::string w = doc_.where(ptr_);
+  if (ptr_.empty() && !w.empty() && w.back() == '/') w.pop_back();
+  return w + "/" + key;
 }
 void ObjectReader::error(const std::string& key, const std::string& expected, const json* got) const {
   errors_.add(where(key) + ": expected " + expected + ", got " + describe(got));

@@ -2,55 +2,168 @@
 
 #include <algorithm>
 #include <map>
+#include <set>
 
 #include "io/io.h"
+#include "io/paths.h"
 #include "runner/findings.h"
 
 namespace talus::runner {
 
 namespace fs = std::filesystem;
 
+namespace {
+
+// a shard's manifest.json, read with positions: every value merge relies on is checked, so a
+// malformed manifest is bad data (exit 65, file:line:col), never an internal error
+struct ShardManifest {
+  io::JsonDoc doc;
+  const json& root() const { return doc.root(); }
+  [[noreturn]] void fail(const std::string& ptr, const std::string& expected, const json* got) const {
+    throw ConfigError(doc.where(json::json_pointer(ptr)) + ": expected " + expected + ", got " + describe(got));
+  }
+  const json& at(const std::string& ptr) const {
+    const json::json_pointer p(ptr);
+    if (!root().contains(p)) fail(ptr, "a value", nullptr);
+    return root()[p];
+  }
+  const json& object(const std::string& ptr) const {
+    const json& v = at(ptr);
+    if (!v.is_object()) fail(ptr, "an object", &v);
+    return v;
+  }
+  const json& array(const std::string& ptr) const {
+    const json& v = at(ptr);
+    if (!v.is_array()) fail(ptr, "an array", &v);
+    return v;
+  }
+  std::string string(const std::string& ptr) const {
+    const json& v = at(ptr);
+    if (!v.is_string()) fail(ptr, "a string", &v);
+    return v.get<std::string>();
+  }
+  size_t index(const std::string& ptr, size_t below) const {
+    const json& v = at(ptr);
+    if (!v.is_number_unsigned() || v.get<std::uint64_t>() >= below)
+      fail(ptr, "an integer from 0 to " + std::to_string(below - 1), &v);
+    return v.get<size_t>();
+  }
+  double number(const std::string& ptr) const {
+    const json& v = at(ptr);
+    if (!v.is_number()) fail(ptr, "a number", &v);
+    return v.get<double>();
+  }
+};
+
+// copies the regular files of `from` into `to` (both confined by the caller); a symbolic link or
+// any other special file in a shard is refused: talus never writes one
+void copy_case(const fs::path& from, const fs::path& to, const std::string& where) {
+  std::error_code ec;
+  if (!fs::is_directory(fs::symlink_status(from, ec)))
+    throw MissingInputError(where + ": case folder " + from.string() + " is missing");
+  fs::create_directories(to);
+  for (fs::recursive_directory_iterator it(from, ec), end; !ec && it != end; it.increment(ec)) {
+    const auto st = it->symlink_status(ec);
+    const fs::path rel = it->path().lexically_relative(from);
+    if (fs::is_symlink(st))
+      throw ConfigError(where + ": " + it->path().string() + ": expected a file written by talus, got a symbolic link");
+    if (fs::is_directory(st)) fs::create_directories(to / rel);
+    else if (fs::is_regular_file(st)) io::write_file(to / rel, io::read_file(it->path()));
+    else throw ConfigError(where + ": " + it->path().string() + ": expected a regular file, got a special file");
+  }
+  if (ec) throw MissingInputError("cannot list " + from.string() + ": " + ec.message());
+}
+
+}  // namespace
+
 RunSummary merge_runs(const std::vector<fs::path>& shards, const fs::path& dir) {
   if (shards.empty()) throw UsageError("merge needs at least one run folder");
   RunSummary sum;
   json first;
+  std::string first_sha;
   std::map<size_t, json> cases;                 // by index in the experiment
   std::vector<json> cost;
   std::string log;
+  long shard_count = -1;
+  std::map<long, fs::path> shard_seen;          // shard index -> folder
   for (const auto& shard : shards) {
     const fs::path mpath = shard / "manifest.json";
-    const io::JsonDoc doc = io::JsonDoc::load(mpath);
-    const json& m = doc.root();
-    if (!m.contains("experiment") || !m.contains("cases") || !m["cases"].is_array())
-      throw ConfigError(mpath.string() + ": expected a talus run manifest with \"experiment\" and \"cases\"");
+    const ShardManifest sm{io::JsonDoc::load(mpath)};
+    const json& m = sm.root();
+    if (!m.is_object()) sm.fail("", "a talus run manifest (an object)", &m);
+    if (!io::is_talus_folder(shard)) sm.fail("/program/name", "\"talus\" (a run folder written by talus)", m.contains("program") && m["program"].is_object() && m["program"].contains("name") ? &m["program"]["name"] : nullptr);
+    sm.object("/experiment");
+    const std::string sha = sm.string("/experiment/sha256");
+    const json& jcases = sm.array("/cases");
+    // the shard's own files must be as its manifest lists them (sizes, SHA-256, no symlinks)
+    if (!io::verify_run(shard))
+      throw ConfigError(mpath.string() + ": the files of " + shard.string() + " differ from its manifest (see above)");
+    // which slice of the cases this folder holds
+    const json& js = sm.object("/shard");
+    if (js.contains("merged_from"))
+      sm.fail("/shard", "a shard written by talus run --shard K/N (not a merged run)", &js);
+    const long count = static_cast<long>(sm.index("/shard/count", 1u << 20) );
+    if (count < 1) sm.fail("/shard/count", "a positive number of shards", &js["count"]);
+    const long idx = static_cast<long>(sm.index("/shard/index", static_cast<size_t>(count)));
+    if (shard_count < 0) shard_count = count;
+    else if (count != shard_count)
+      sm.fail("/shard/count", "the same number of shards as the other folders (" + std::to_string(shard_count) + ")", &js["count"]);
     if (first.is_null()) {
       first = m;
+      first_sha = sha;
       io::write_file(dir / "experiment.json", io::read_file(shard / "experiment.json"));
-    } else if (m["experiment"]["sha256"] != first["experiment"]["sha256"]) {
-      throw ConfigError(mpath.string() + ": expected a shard of the same experiment (sha256 " +
-                        first["experiment"]["sha256"].get<std::string>() + "), got " + m["experiment"]["sha256"].dump());
+    } else if (sha != first_sha) {
+      sm.fail("/experiment/sha256", "a shard of the same experiment (sha256 " + first_sha + ")", &m["experiment"]["sha256"]);
     }
-    for (const auto& c : m["cases"]) {
-      const size_t index = c.value("index", size_t{0});
+    for (size_t i = 0; i < jcases.size(); ++i) {
+      const std::string p = "/cases/" + std::to_string(i);
+      sm.object(p);
+      const size_t index = sm.index(p + "/index", 1u << 30);
+      const std::string rel = sm.string(p + "/dir");
+      sm.string(p + "/status");
       if (cases.count(index))
-        throw ConfigError(mpath.string() + ": case " + c["dir"].get<std::string>() + " is also in another shard");
-      const fs::path from = shard / c["dir"].get<std::string>(), to = dir / c["dir"].get<std::string>();
-      fs::create_directories(to);
-      for (const auto& e : fs::recursive_directory_iterator(from)) {
-        const fs::path rel = fs::relative(e.path(), from);
-        if (e.is_directory()) fs::create_directories(to / rel);
-        else if (e.is_regular_file()) io::write_file(to / rel, io::read_file(e.path()));
-      }
-      cases[index] = c;
+        throw ConfigError(sm.doc.where(json::json_pointer(p)) + ": case " + rel + " is also in another shard");
+      // the folder named by the manifest stays inside the shard, and its copy inside the output
+      const std::string where = sm.doc.where(json::json_pointer(p + "/dir"));
+      const fs::path from = io::confined_path(shard, rel, where), to = io::confined_path(dir, rel, where);
+      copy_case(from, to, where);
+      cases[index] = jcases[i];
     }
-    if (m.contains("cost"))
-      for (const auto& e : m["cost"]) cost.push_back(e);
-    if (m.contains("numerics_wall_s")) sum.numerics_wall_s += m["numerics_wall_s"].get<double>();
-    if (fs::exists(shard / "run.log")) log += io::read_file(shard / "run.log");
+    if (auto [it, fresh] = shard_seen.emplace(idx, shard); !fresh)
+      throw ConfigError(sm.doc.where(json::json_pointer("/shard/index")) + ": shard " + std::to_string(idx + 1) + "/" +
+                        std::to_string(count) + " is also " + it->second.string());
+    if (m.contains("cost")) {
+      const json& jc = sm.array("/cost");
+      for (size_t i = 0; i < jc.size(); ++i) {
+        const std::string p = "/cost/" + std::to_string(i);
+        sm.object(p);
+        sm.index(p + "/index", 1u << 30);
+        sm.number(p + "/horizon_s");
+        sm.number(p + "/wall_s");
+        for (const char* k : {"/study", "/case", "/status"}) sm.string(p + k);
+        sm.object(p + "/counters");
+        for (const char* f : {"nfe", "nfe_ls", "nsteps", "nje", "netf", "nni", "nncf"}) {
+          const std::string q = p + "/counters/" + f;
+          if (!sm.at(q).is_number_integer()) sm.fail(q, "an integer", &sm.at(q));
+        }
+        cost.push_back(jc[i]);
+      }
+    }
+    if (m.contains("numerics_wall_s")) sum.numerics_wall_s += sm.number("/numerics_wall_s");
+    std::error_code ec;
+    if (fs::exists(fs::symlink_status(shard / "run.log", ec))) log += io::read_file(shard / "run.log");
+  }
+  // every slice K/N must be there: a merged run with cases missing would look complete
+  if (static_cast<long>(shard_seen.size()) != shard_count) {
+    std::string missing;
+    for (long k = 0; k < shard_count; ++k)
+      if (!shard_seen.count(k)) missing += (missing.empty() ? "" : ", ") + std::to_string(k + 1) + "/" + std::to_string(shard_count);
+    throw UsageError("incomplete set of shards: " + std::to_string(shard_seen.size()) + " of " +
+                     std::to_string(shard_count) + " given, missing " + missing);
   }
   std::stable_sort(cost.begin(), cost.end(), [](const json& a, const json& b) {
-    return std::pair(a.value("index", size_t{0}), a["horizon_s"].get<double>()) <
-           std::pair(b.value("index", size_t{0}), b["horizon_s"].get<double>());
+    return std::pair(a["index"].get<size_t>(), a["horizon_s"].get<double>()) <
+           std::pair(b["index"].get<size_t>(), b["horizon_s"].get<double>());
   });
   json manifest = first;
   manifest.erase("files");

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <map>
+#include <set>
 #include <numbers>
 
 #include "core/constant_angle.h"
@@ -70,6 +71,7 @@ std::optional<Model> build_model(const io::JsonDoc& doc, const json& model, Erro
 
   // bodies ------------------------------------------------------------------
   std::map<std::string, int> index;
+  std::set<std::string> invalid_bodies;  // named, but with a bad field: references to them are not errors too
   std::vector<core::Body> bodies;
   json rbodies = json::array();
   if (const json* arr = top.array("bodies")) {
@@ -84,6 +86,15 @@ std::optional<Model> build_model(const io::JsonDoc& doc, const json& model, Erro
       auto mass = b.number("mass_kg", true, 0.0, kBig, true);
       auto inertia = b.vec3("inertia_kg_m2");
       if (inertia && (inertia->minCoeff() <= 0.0)) { b.error("inertia_kg_m2", "three positive principal moments", b.get("inertia_kg_m2")); inertia.reset(); }
+      // principal moments of a real body: each at most the sum of the other two
+      if (inertia) {
+        const Eigen::Vector3d& I = *inertia;
+        const double slack = 1e-9 * I.sum();
+        if (I(0) > I(1) + I(2) + slack || I(1) > I(0) + I(2) + slack || I(2) > I(0) + I(1) + slack) {
+          b.error("inertia_kg_m2", "principal moments that satisfy the triangle inequality (each <= the sum of the other two)", b.get("inertia_kg_m2"));
+          inertia.reset();
+        }
+      }
       auto r0 = b.vec3("position_m");
       auto p0 = b.vec4("euler_parameters");
       if (p0 && std::abs(p0->norm() - 1.0) > kUnitTol) { b.error("euler_parameters", "unit Euler parameters", b.get("euler_parameters")); p0.reset(); }
@@ -91,6 +102,7 @@ std::optional<Model> build_model(const io::JsonDoc& doc, const json& model, Erro
       auto v0 = b.vec3("velocity_m_s", false);
       auto w0 = b.vec3("angular_velocity_rad_s", false);
       if (bname && index.count(*bname)) { b.error("name", "a body name not used before", b.get("name")); bname.reset(); }
+      if (bname && (!mass || !inertia || !r0 || !p0)) invalid_bodies.insert(*bname);  // reported once, here
       if (!bname || !mass || !inertia || !r0 || !p0) continue;
       body.name = *bname; body.mass = *mass; body.inertia = *inertia; body.r0 = *r0; body.p0 = *p0;
       if (v0) body.v0 = *v0;
@@ -111,6 +123,7 @@ std::optional<Model> build_model(const io::JsonDoc& doc, const json& model, Erro
     auto n = r.string(key);
     if (!n) return std::nullopt;
     auto it = index.find(*n);
+    if (it == index.end() && invalid_bodies.count(*n)) return std::nullopt;
     if (it == index.end()) {
       std::string known;
       for (const auto& [k, v] : index) known += (known.empty() ? "" : ", ") + k;
@@ -327,8 +340,8 @@ std::optional<Model> build_model(const io::JsonDoc& doc, const json& model, Erro
 
   if (auto obs = top.string("observe", false)) {
     auto it = index.find(*obs);
-    if (it == index.end()) top.error("observe", "the name of a body", top.get("observe"));
-    else out.observe = it->second;
+    if (it != index.end()) out.observe = it->second;
+    else if (!invalid_bodies.count(*obs)) top.error("observe", "the name of a body", top.get("observe"));
   }
   resolved["observe"] = bodies.empty() ? "" : bodies[static_cast<size_t>(out.observe)].name;
   if (errors.size() != errors_before) return std::nullopt;

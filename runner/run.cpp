@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <charconv>
+#include <exception>
 #include <mutex>
 #include <thread>
 
@@ -13,6 +14,7 @@
 #include <sundials/sundials_config.h>
 
 #include "io/errors.h"
+#include "io/io.h"
 #include "runner/findings.h"
 #include "runner/simulate.h"
 
@@ -29,18 +31,35 @@ bool selected(const CaseSpec& c, const RunOptions& opt) {
 }
 
 // runs fn(i) for i in [0, n) on `jobs` threads; results go into per-index slots, so the output
-// does not depend on the schedule
+// does not depend on the schedule. No exception leaves a thread: the first one thrown by fn (or
+// std::bad_alloc) stops the other workers after their current item and is rethrown here once all
+// have joined; a thread that cannot be created leaves its share to the threads that exist.
 template <class F>
 void parallel_for(size_t n, int jobs, F fn) {
   std::atomic<size_t> next{0};
-  auto worker = [&] {
-    for (size_t i; (i = next++) < n;) fn(i);
+  std::atomic<bool> failed{false};
+  std::mutex error_mutex;
+  std::exception_ptr error;
+  auto worker = [&]() noexcept {
+    try {
+      for (size_t i; !failed && (i = next++) < n;) fn(i);
+    } catch (...) {
+      std::lock_guard lock(error_mutex);
+      if (!error) error = std::current_exception();
+      failed = true;
+    }
   };
   const size_t threads = std::min<size_t>(n, static_cast<size_t>(std::max(1, jobs)));
   std::vector<std::thread> pool;
-  for (size_t t = 1; t < threads; ++t) pool.emplace_back(worker);
+  try {
+    pool.reserve(threads);
+    for (size_t t = 1; t < threads; ++t) pool.emplace_back(worker);
+  } catch (const std::exception& e) {  // std::system_error (EAGAIN) or std::bad_alloc
+    spdlog::warn("running on {} threads instead of {}: {}", pool.size() + 1, threads, e.what());
+  }
   worker();
   for (auto& t : pool) t.join();
+  if (error) std::rethrow_exception(error);
 }
 
 std::string num(double v) {
@@ -166,6 +185,7 @@ RunSummary run_experiment(const Experiment& ex, const std::filesystem::path& dir
   parallel_for(cases.size() + cost_jobs.size(), opt.jobs, [&](size_t i) {
     if (io::interrupted()) return;
     if (i < cases.size()) {
+      if (i == 0) io::fault_point("simulate");
       const CaseSpec& c = *cases[i];
       results[i] = run_case(c, ex.model_doc, true, c.horizon_s, &progress[i]);
       std::lock_guard lock(log_mutex);
@@ -177,6 +197,7 @@ RunSummary run_experiment(const Experiment& ex, const std::filesystem::path& dir
       else
         spdlog::error("{}: failed: {}", c.dir(), r.error);
     } else {
+      if (i == cases.size()) io::fault_point("cost");
       const auto& [c, h] = cost_jobs[i - cases.size()];
       cost[i - cases.size()] = run_case(*c, ex.model_doc, false, h);
     }
@@ -225,7 +246,9 @@ RunSummary run_experiment(const Experiment& ex, const std::filesystem::path& dir
       {"cases", jcases},
       {"cost", jcost}};
   io::write_file(dir / "manifest.json", manifest.dump(2) + "\n");
+  io::fault_point("findings");
   io::write_file(dir / "findings.json", evaluate_findings(dir).dump(2) + "\n");
+  if (io::interrupted()) throw InterruptedError("interrupted while evaluating the findings");
   return sum;
 }
 

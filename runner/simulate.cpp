@@ -56,6 +56,7 @@ CaseResult run_case(const CaseSpec& spec, const io::JsonDoc& model_doc, bool out
   std::optional<core::CvodeIntegrator> integ;
   try {
     integ.emplace(sys, spec.solver);
+    integ->set_stop(&io::interrupted);  // Ctrl-C also ends one long solver call (a cost run)
     const int nq = sys.nq(), n = integ->size(), ob = model->observe;
     const auto& cols = timeseries_columns();
     std::vector<double> ydot(static_cast<size_t>(n));
@@ -154,6 +155,7 @@ CaseResult run_case(const CaseSpec& spec, const io::JsonDoc& model_doc, bool out
   } catch (const core::SolverError& e) {
     res.ok = false;
     res.error = e.what();
+    if (io::interrupted()) res.interrupted = true;
     if (integ) {
       try { res.counters = integ->counters(); } catch (const core::SolverError&) {}
     }

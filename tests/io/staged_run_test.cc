@@ -156,7 +156,7 @@ void kill_around_commit(bool exchange) {
       try {
         for (int gen = 1;; ++gen) {
           StagedRun run(d / "run");
-          write_file(run.dir() / "manifest.json", json{{"tag", "gen" + std::to_string(gen)}}.dump());
+          write_file(run.dir() / "manifest.json", json{{"program", {{"name", "talus"}}}, {"tag", "gen" + std::to_string(gen)}}.dump());
           for (int i = 0; i < 10; ++i)
             write_file(run.dir() / (std::string("f") + std::to_string(i)), std::string(2000 + i, static_cast<char>('a' + gen % 26)));
           run.commit();

@@ -63,7 +63,8 @@ class RobustRun : public ::testing::Test {
   pid_t start_run(const fs::path& out) const {
     const pid_t pid = fork();
     if (pid == 0) {
-      const std::string cmd = talus("--jobs 2 --out " + out.string()) + " >/dev/null 2>&1";
+      // the long run is stopped long before its results (about 9 GB in memory) could exist
+      const std::string cmd = talus("--jobs 2 --max-memory-mb 1000000 --max-disk-mb 1000000 --out " + out.string()) + " >/dev/null 2>&1";
       execl("/bin/sh", "sh", "-c", ("exec " + cmd).c_str(), static_cast<char*>(nullptr));
       _exit(127);
     }

@@ -1,0 +1,132 @@
+// Guards for the paths talus writes to and the names it turns into paths (io/paths.h).
+#include "io/paths.h"
+
+#include <sys/stat.h>
+
+#include <algorithm>
+#include <array>
+#include <cerrno>
+#include <cstdlib>
+#include <cstring>
+
+#include "io/io.h"
+
+namespace fs = std::filesystem;
+
+namespace talus::io {
+
+namespace {
+bool name_char(char c) {
+  return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '.' || c == '_' ||
+         c == '-';
+}
+bool alnum(char c) { return name_char(c) && c != '.' && c != '_' && c != '-'; }
+}  // namespace
+
+bool reserved_run_entry(std::string_view name) {
+  // what talus writes at the top of a run folder (docs/LAYOUT.md), compared without case so that
+  // a case-insensitive file system cannot make a study folder collide with one of them
+  static const std::array<std::string_view, 12> kReserved = {
+      "manifest.json", "experiment.json", "cost.csv", "findings.json", "claims.json", "run.log",
+      "index.html",    "figures",         "check",    "check.json",    "check.html",  "INCOMPLETE"};
+  std::string lower(name);
+  std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return std::tolower(c); });
+  for (std::string_view r : kReserved) {
+    std::string rl(r);
+    std::transform(rl.begin(), rl.end(), rl.begin(), [](unsigned char c) { return std::tolower(c); });
+    if (lower == rl) return true;
+  }
+  return false;
+}
+
+std::string name_problem(std::string_view name, bool top_level) {
+  const std::string rule = "a name of 1 to " + std::to_string(kMaxNameLength) +
+                           " letters, digits, '.', '_' or '-' starting with a letter or digit";
+  if (name.empty() || name.size() > kMaxNameLength || !alnum(name.front()) ||
+      !std::all_of(name.begin(), name.end(), name_char))
+    return rule;
+  if (top_level && reserved_run_entry(name))
+    return "a name that is not one of the run folder's own files (manifest.json, experiment.json, cost.csv, "
+           "findings.json, claims.json, run.log, index.html, figures, check, check.json, check.html, INCOMPLETE)";
+  return "";
+}
+
+bool is_talus_folder(const fs::path& dir) {
+  std::error_code ec;
+  const fs::path m = dir / "manifest.json";
+  if (!fs::is_directory(fs::symlink_status(dir, ec)) || !fs::is_regular_file(fs::symlink_status(m, ec))) return false;
+  try {
+    const JsonDoc doc = JsonDoc::load(m);
+    const auto& r = doc.root();
+    return r.is_object() && r.contains("program") && r["program"].is_object() && r["program"].contains("name") &&
+           r["program"]["name"] == "talus";
+  } catch (const Error&) {
+    return false;
+  }
+}
+
+void check_replaceable_folder(const fs::path& target, std::string_view what) {
+  std::error_code ec;
+  const auto st = fs::symlink_status(target, ec);
+  if (!fs::exists(st)) return;
+  const std::string name = std::string(what) + " " + target.string();
+  if (fs::is_symlink(st))
+    throw CantCreateError("refusing to replace " + name + ": it is a symbolic link, not a talus run folder");
+  if (!fs::is_directory(st)) throw CantCreateError("refusing to replace " + name + ": it exists and is not a folder");
+  if (fs::is_empty(target, ec) && !ec) return;
+  if (is_talus_folder(target)) return;
+  throw CantCreateError("refusing to replace " + name +
+                        ": it is neither empty nor a talus run folder (no manifest.json written by talus); "
+                        "talus never deletes what it did not write - choose another folder");
+}
+
+fs::path confined_path(const fs::path& root, std::string_view rel, const std::string& where) {
+  auto bad = [&](const std::string& why) -> fs::path {
+    throw ConfigError(where + ": expected a path inside " + root.string() + ", got '" + std::string(rel) + "' (" + why +
+                      ")");
+  };
+  if (rel.empty()) return bad("empty");
+  if (rel.front() == '/') return bad("absolute");
+  if (rel.find('\0') != std::string_view::npos) return bad("NUL byte");
+  fs::path out = root;
+  size_t start = 0;
+  while (start <= rel.size()) {
+    const size_t end = std::min(rel.find('/', start), rel.size());
+    const std::string_view seg = rel.substr(start, end - start);
+    if (seg.empty() || seg == "." || seg == "..") return bad("'" + std::string(seg) + "' segment");
+    out /= std::string(seg);
+    std::error_code ec;
+    if (fs::is_symlink(fs::symlink_status(out, ec))) return bad(out.string() + " is a symbolic link");
+    start = end + 1;
+  }
+  return out;
+}
+
+std::uintmax_t max_input_bytes() {
+  if (const char* v = std::getenv("TALUS_MAX_INPUT_BYTES")) {
+    char* end = nullptr;
+    const unsigned long long n = std::strtoull(v, &end, 10);
+    if (end != v && *end == '\0' && n > 0) return n;
+  }
+  return std::uintmax_t{64} << 20;
+}
+
+void check_input_file(const fs::path& path, std::uintmax_t limit) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0)
+    throw MissingInputError("cannot read " + path.string() + ": " + std::strerror(errno));
+  if (S_ISDIR(st.st_mode)) throw MissingInputError("cannot read " + path.string() + ": " + std::strerror(EISDIR));
+  if (!S_ISREG(st.st_mode))
+    throw MissingInputError("cannot read " + path.string() + ": expected a regular file, got a " +
+                            (S_ISFIFO(st.st_mode)  ? "FIFO"
+                             : S_ISCHR(st.st_mode) ? "character device"
+                             : S_ISBLK(st.st_mode) ? "block device"
+                             : S_ISSOCK(st.st_mode) ? "socket"
+                                                    : "special file"));
+  if (static_cast<std::uintmax_t>(st.st_size) > limit)
+    throw MissingInputError("cannot read " + path.string() + ": " + std::to_string(st.st_size) +
+                            " bytes, more than the input limit of " + std::to_string(limit) +
+                            " bytes (TALUS_MAX_INPUT_BYTES)");
+}
+
+}  // namespace talus::io

@@ -1,0 +1,413 @@
+// The adversarial corpus (README "Nothing lost", "Exit codes"): one table row per bad input or
+// fault, each with the exit code it must give, a fragment of the message it must print and the
+// files that must come out of it byte for byte. Each row runs the real `talus` binary in a fresh
+// scratch folder holding a short experiment (exp.json), a complete previous run (prev/), the two
+// shards of a sharded run (s1/, s2/) and a folder that is not talus's (keep/notes.txt).
+#include <signal.h>
+#include <sys/mount.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "io/io.h"
+#include "tests/runner/shell.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+using talus::test::Outcome;
+
+const std::string T = TALUS_BINARY;
+
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kSanitized = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr bool kSanitized = true;
+#else
+constexpr bool kSanitized = false;
+#endif
+#else
+constexpr bool kSanitized = false;
+#endif
+
+// every entry under dir (hidden ones too): relative path -> "dir", "link" or the file's SHA-256
+std::map<std::string, std::string> fingerprint(const fs::path& p) {
+  std::map<std::string, std::string> out;
+  std::error_code ec;
+  if (!fs::exists(fs::symlink_status(p, ec))) return {{"", "absent"}};
+  if (!fs::is_directory(fs::symlink_status(p, ec))) return {{"", talus::io::sha256_file(p)}};
+  for (fs::recursive_directory_iterator it(p, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string rel = it->path().lexically_relative(p).generic_string();
+    out[rel] = it->is_symlink() ? "link" : it->is_directory() ? "dir" : talus::io::sha256_file(it->path());
+  }
+  return out;
+}
+
+// the short experiment of every row: the paper's model, the free-motion study (two cases), 0.05 s,
+// tiny pictures without video
+json base_experiment() {
+  json e = json::parse(std::ifstream(TALUS_TEST_SOURCE_DIR "/experiments/paper.json"));
+  e["model"] = TALUS_TEST_SOURCE_DIR "/experiments/models/foot_leg.json";
+  e["defaults"]["horizon_s"] = 0.05;
+  e["cost"] = {{"horizons_s", {0.02, 0.05}}, {"studies", {"free-motion"}}};
+  e["studies"] = json::array({e["studies"][0]});
+  e["render"] = {{"width", 64}, {"height", 48}, {"msaa", 1}, {"cameras", {"sagittal"}},
+                 {"snapshot_times_s", {0.0, 0.05}}, {"strip", false}, {"video", {{"enabled", false}}}};
+  return e;
+}
+
+// the scratch folder of one row
+struct Scratch {
+  fs::path d;
+  json exp = base_experiment();
+  std::string mounted;  // a tmpfs mounted by the row, unmounted at the end
+  fs::path operator/(const std::string& s) const { return d / s; }
+  std::string p(const std::string& s) const { return (d / s).string(); }
+  void write(const std::string& rel, const std::string& text) const { std::ofstream(d / rel, std::ios::binary) << text; }
+  void save() const { write("exp.json", exp.dump(2)); }
+  // `talus run exp.json` without pictures or progress, plus args
+  std::string run(const std::string& args) const { return T + " run " + p("exp.json") + " --no-render --no-progress " + args; }
+  json manifest(const std::string& run_dir) const { return json::parse(std::ifstream(d / run_dir / "manifest.json")); }
+  void set_manifest(const std::string& run_dir, const json& m) const { write(run_dir + "/manifest.json", m.dump(2)); }
+  // a tmpfs of `opts` at rel (false where mounting is not allowed)
+  bool mount_tmpfs(const std::string& rel, const std::string& opts) {
+    fs::create_directories(d / rel);
+    if (::mount("tmpfs", (d / rel).c_str(), "tmpfs", 0, opts.c_str()) != 0) return false;
+    mounted = (d / rel).string();
+    return true;
+  }
+};
+
+struct Row {
+  std::string name;       // category_what
+  std::function<std::string(Scratch&)> setup;  // prepares the scratch folder, returns the command ("" = skip)
+  int rc;                 // expected exit status (137: killed by SIGKILL)
+  const char* message;    // fragment the output must contain ("" = none)
+  std::vector<std::string> survive;  // paths (relative to the scratch folder) that must be byte-identical after
+  std::vector<std::string> exist = {};  // files that must exist after
+};
+
+// a model file without joints: one free body under gravity
+std::string free_body_model() {
+  json m = json::parse(std::ifstream(TALUS_TEST_SOURCE_DIR "/experiments/models/foot_leg.json"));
+  json body = m["bodies"][1];
+  m["bodies"] = json::array({body});
+  m["joints"] = json::array();
+  m["forces"] = json::array({m["forces"][0]});  // gravity
+  m["observe"] = body["name"];
+  return m.dump(2);
+}
+
+std::string case_override(Scratch& s, const std::string& key, const json& value) {
+  s.exp["studies"][0]["cases"][0]["overrides"][key] = value;
+  s.save();
+  return s.run("--case free-motion/classical --no-cost --out " + s.p("out"));
+}
+
+// kills or interrupts `talus run` in one phase (fault injection, io::fault_point) while it would
+// replace prev/; with pictures so that the render phase exists
+std::string fault_in(Scratch& s, const std::string& phase, const std::string& how) {
+  return "TALUS_FAULT_AT=" + phase + how + " " + T + " run " + s.p("exp.json") + " --no-progress --out " + s.p("prev");
+}
+
+std::vector<Row> rows() {
+  std::vector<Row> r;
+  auto text_experiment = [](const std::string& text) {
+    return [text](Scratch& s) { s.write("exp.json", text); return s.run("--out " + s.p("out")); };
+  };
+  auto exp_edit = [](std::function<void(json&)> edit, std::string extra = "") {
+    return [edit, extra](Scratch& s) { edit(s.exp); s.save(); return s.run("--no-cost " + extra + " --out " + s.p("out")); };
+  };
+  const std::vector<std::string> prev_keep = {"prev", "keep"};
+
+  // --- malformed JSON ----------------------------------------------------------------------
+  r.push_back({"json_truncated", text_experiment("{\"name\": \"x\", \"model\": "), 65, "exp.json:1:", {"prev", "keep"}});
+  r.push_back({"json_empty_file", text_experiment(""), 65, "exp.json:", {"prev", "keep"}});
+  r.push_back({"json_nul_then_garbage", [](Scratch& s) {
+                 s.write("exp.json", s.exp.dump() + std::string("\0garbage", 8));
+                 return s.run("--out " + s.p("out"));
+               }, 65, "exp.json:1:", {"prev", "keep"}});
+  r.push_back({"json_trailing_garbage", [](Scratch& s) { s.write("exp.json", s.exp.dump() + " ]"); return s.run("--out " + s.p("out")); },
+               65, "exp.json:1:", {"prev"}});
+  r.push_back({"json_duplicate_key", text_experiment("{\"name\": \"a\", \"name\": \"b\"}"), 65, "duplicate", {"prev"}});
+  r.push_back({"json_deep_nesting", text_experiment(std::string(300, '[') + std::string(300, ']')), 65, "exp.json:1:", {"prev"}});
+  r.push_back({"json_not_utf8", text_experiment("{\"name\": \"\xff\xfe\"}"), 65, "exp.json:1:", {"prev"}});
+  r.push_back({"json_manifest_malformed_verify", [](Scratch& s) { s.write("prev/manifest.json", "{\"files\": [1,"); return T + " verify " + s.p("prev"); },
+               65, "manifest.json:1:", {"keep"}});
+
+  // --- wrong types -------------------------------------------------------------------------
+  r.push_back({"types_horizon_string", exp_edit([](json& e) { e["defaults"]["horizon_s"] = "5"; }), 65,
+               "/defaults/horizon_s: expected", prev_keep});
+  r.push_back({"types_studies_object", exp_edit([](json& e) { e["studies"] = json::object(); }), 65, "/studies: expected", prev_keep});
+  r.push_back({"types_model_number", exp_edit([](json& e) { e["model"] = 3; }), 65, "/model: expected a string", prev_keep});
+  r.push_back({"types_mass_string", [](Scratch& s) { return case_override(s, "bodies/main_foot/mass_kg", "heavy"); }, 65,
+               "mass_kg: expected", prev_keep});
+  r.push_back({"types_msaa_8_is_valid", [](Scratch& s) {
+                 s.exp["render"]["msaa"] = 8;
+                 s.save();
+                 return T + " run " + s.p("exp.json") + " --no-progress --no-cost --case free-motion/classical --no-video --out " + s.p("out");
+               }, 0, "", prev_keep, {"out/free-motion/classical/frames/sagittal-t0.000.png"}});
+
+  // --- absurd numbers ----------------------------------------------------------------------
+  r.push_back({"numbers_horizon_1e300", exp_edit([](json& e) { e["defaults"]["horizon_s"] = 1e300; }), 65, "/defaults/horizon_s", prev_keep});
+  r.push_back({"numbers_report_step_tiny", exp_edit([](json& e) { e["defaults"]["report_step_s"] = 1e-12; }), 65, "reporting instants", prev_keep});
+  r.push_back({"numbers_rows_over_limit", exp_edit([](json& e) { e["defaults"]["report_step_s"] = 1e-6; }, "--max-rows 1000"), 65,
+               "--max-rows", prev_keep});
+  r.push_back({"numbers_memory_over_limit", exp_edit([](json& e) { e["defaults"]["report_step_s"] = 1e-5; }, "--max-memory-mb 1"), 65,
+               "--max-memory-mb", prev_keep});
+  r.push_back({"numbers_disk_over_limit", exp_edit([](json& e) { e["defaults"]["report_step_s"] = 1e-5; }, "--max-disk-mb 1"), 65,
+               "--max-disk-mb", prev_keep});
+  r.push_back({"numbers_negative_mass", [](Scratch& s) { return case_override(s, "bodies/main_foot/mass_kg", -1); }, 65, "mass_kg", prev_keep});
+  r.push_back({"numbers_inertia_violates_triangle_inequality",
+               [](Scratch& s) { return case_override(s, "bodies/main_foot/inertia_kg_m2", json::array({1.0, 0.01, 0.01})); }, 65,
+               "triangle inequality", prev_keep});
+  r.push_back({"numbers_no_joints_runs", [](Scratch& s) {
+                 s.exp["studies"][0]["cases"][0]["overrides"] = {{"joints", json::array()}};
+                 s.save();
+                 return s.run("--case free-motion/classical --no-cost --out " + s.p("out"));
+               }, 0, "", prev_keep,
+               {"out/free-motion/classical/timeseries.csv"}});
+  r.push_back({"numbers_free_body_model_runs", [](Scratch& s) {
+                 s.write("free.json", free_body_model());
+                 s.exp["model"] = s.p("free.json");
+                 s.exp["studies"][0]["cases"] = json::array({{{"id", "fall"}}});
+                 s.save();
+                 return s.run("--no-cost --out " + s.p("out"));
+               }, 0, "", prev_keep, {"out/free-motion/fall/timeseries.csv"}});
+
+  // --- hostile ids -------------------------------------------------------------------------
+  for (const char* name : {"", "..", ".", "/tmp/talus-evil", "a/b", ".hidden"}) {
+    r.push_back({std::string("ids_experiment_name_") + (name[0] ? (name[0] == '/' ? "absolute" : name[0] == '.' ? (name[1] == '.' ? "dotdot" : name[1] ? "hidden" : "dot") : "slash") : "empty"),
+                 [name](Scratch& s) { s.exp["name"] = name; s.save(); return "cd " + s.d.string() + " && " + s.run("--no-cost"); }, 65,
+                 "/name: expected a name of 1 to 64", prev_keep});
+  }
+  for (const char* id : {"manifest.json", "cost.csv", "check", "figures", "index.html"})
+    r.push_back({std::string("ids_study_collides_with_") + id, exp_edit([id](json& e) { e["studies"][0]["id"] = id; }), 65,
+                 "run folder's own files", prev_keep});
+  r.push_back({"ids_case_300_characters", exp_edit([](json& e) { e["studies"][0]["cases"][0]["id"] = std::string(300, 'c'); }), 65,
+               "expected a name of 1 to 64", prev_keep});
+  r.push_back({"ids_case_dotdot", exp_edit([](json& e) { e["studies"][0]["cases"][0]["id"] = "../../x"; }), 65, "expected a name", prev_keep});
+
+  // --- hostile output folders --------------------------------------------------------------
+  r.push_back({"out_not_a_talus_folder", [](Scratch& s) { return s.run("--no-cost --out " + s.p("keep")); }, 73,
+               "refusing to replace output folder", prev_keep});
+  r.push_back({"out_dot", [](Scratch& s) { return "cd " + s.d.string() + " && " + s.run("--no-cost --out ."); }, 73, "refusing to replace",
+               prev_keep});
+  r.push_back({"out_experiment_folder", [](Scratch& s) { return s.run("--no-cost --out " + s.d.string()); }, 73, "refusing to replace",
+               prev_keep});
+  r.push_back({"out_symlink_to_a_run", [](Scratch& s) { fs::create_directory_symlink(s / "prev", s / "link"); return s.run("--no-cost --out " + s.p("link")); },
+               73, "symbolic link", prev_keep});
+  r.push_back({"out_is_a_file", [](Scratch& s) { return s.run("--no-cost --out " + s.p("exp.json")); }, 73, "not a folder", prev_keep});
+  r.push_back({"out_inside_a_file", [](Scratch& s) { return s.run("--no-cost --out " + s.p("exp.json/run")); }, 73, "exp.json", prev_keep});
+  r.push_back({"out_empty_folder_is_used", [](Scratch& s) { fs::create_directory(s / "empty"); return s.run("--no-cost --out " + s.p("empty")); },
+               0, "", prev_keep, {"empty/manifest.json"}});
+  r.push_back({"out_previous_run_is_replaced", [](Scratch& s) { return s.run("--no-cost --out " + s.p("prev")) + " && " + T + " verify " + s.p("prev"); },
+               0, "all files match", {"keep"}});
+  r.push_back({"merge_out_not_a_talus_folder", [](Scratch& s) { return T + " merge " + s.p("s1") + " " + s.p("s2") + " --out " + s.p("keep"); }, 73,
+               "refusing to replace", {"keep", "s1", "s2"}});
+
+  // --- paths read from manifests -----------------------------------------------------------
+  r.push_back({"merge_case_dir_escapes", [](Scratch& s) {
+                 json m = s.manifest("s1");
+                 m["cases"][0]["dir"] = "../../../keep";
+                 s.set_manifest("s1", m);
+                 return T + " merge " + s.p("s1") + " " + s.p("s2") + " --out " + s.p("merged");
+               }, 65, "expected a path inside", {"keep", "s2"}});
+  r.push_back({"merge_incomplete_shard_set", [](Scratch& s) { return T + " merge " + s.p("s1") + " --out " + s.p("merged"); }, 64,
+               "incomplete set of shards: 1 of 2 given, missing 2/2", {"s1"}});
+  r.push_back({"merge_malformed_manifest", [](Scratch& s) {
+                 json m = s.manifest("s1");
+                 m["cases"] = "x";
+                 s.set_manifest("s1", m);
+                 return T + " merge " + s.p("s1") + " " + s.p("s2") + " --out " + s.p("merged");
+               }, 65, "/cases: expected an array", {"s2"}});
+  r.push_back({"merge_manifest_wrong_types", [](Scratch& s) {
+                 json m = s.manifest("s2");
+                 m["cases"][0]["index"] = "zero";
+                 s.set_manifest("s2", m);
+                 return T + " merge " + s.p("s1") + " " + s.p("s2") + " --out " + s.p("merged");
+               }, 65, "/cases/0/index: expected an integer", {"s1"}});
+  r.push_back({"merge_manifest_not_json", [](Scratch& s) {
+                 s.write("s1/manifest.json", "{\"cases\": ");
+                 return T + " merge " + s.p("s1") + " " + s.p("s2") + " --out " + s.p("merged");
+               }, 65, "manifest.json:1:", {"s2"}});
+  r.push_back({"merge_symlink_in_a_shard", [](Scratch& s) {
+                 fs::create_symlink(s / "keep/notes.txt", s / "s1/free-motion/classical/notes.txt");
+                 return T + " merge " + s.p("s1") + " " + s.p("s2") + " --out " + s.p("merged");
+               }, 65, "symbolic link", {"keep", "s2"}});
+  r.push_back({"render_case_dir_escapes", [](Scratch& s) {
+                 fs::copy(s / "prev", s / "r", fs::copy_options::recursive);
+                 json m = s.manifest("r");
+                 m["cases"][0]["dir"] = "../prev/free-motion/classical";
+                 s.set_manifest("r", m);
+                 return T + " render " + s.p("r") + " --no-video";
+               }, 65, "expected a path inside", prev_keep});
+  r.push_back({"verify_symlink_inside", [](Scratch& s) {
+                 fs::copy(s / "prev", s / "r", fs::copy_options::recursive);
+                 fs::create_directory_symlink("/etc", s / "r/free-motion/etc");
+                 return T + " verify " + s.p("r");
+               }, 1, "symbolic link", prev_keep});
+  r.push_back({"verify_listed_path_through_symlink", [](Scratch& s) {
+                 fs::copy(s / "prev", s / "r", fs::copy_options::recursive);
+                 fs::rename(s / "r/free-motion", s / "moved");
+                 fs::create_directory_symlink(s / "moved", s / "r/free-motion");
+                 return T + " verify " + s.p("r");
+               }, 1, "symbolic link", prev_keep});
+
+  // --- special and oversized input files ---------------------------------------------------
+  r.push_back({"special_dev_zero_experiment", [](Scratch&) { return T + " run /dev/zero --no-render"; }, 66, "expected a regular file", {}});
+  r.push_back({"special_fifo_model", [](Scratch& s) {
+                 ::mkfifo((s / "fifo.json").c_str(), 0600);
+                 s.exp["model"] = s.p("fifo.json");
+                 s.save();
+                 return s.run("--out " + s.p("out"));
+               }, 66, "expected a regular file, got a FIFO", prev_keep});
+  r.push_back({"special_fifo_experiment", [](Scratch& s) { ::mkfifo((s / "fifo.json").c_str(), 0600); return T + " run " + s.p("fifo.json") + " --no-render"; },
+               66, "FIFO", prev_keep});
+  r.push_back({"special_folder_as_experiment", [](Scratch& s) { return T + " run " + s.p("keep") + " --no-render"; }, 66, "keep", prev_keep});
+  r.push_back({"special_missing_experiment", [](Scratch& s) { return T + " run " + s.p("nothing.json") + " --no-render"; }, 66,
+               "nothing.json", prev_keep});
+  r.push_back({"special_oversized_experiment", [](Scratch& s) { return "TALUS_MAX_INPUT_BYTES=100 " + s.run("--out " + s.p("out")); }, 66,
+               "TALUS_MAX_INPUT_BYTES", prev_keep});
+
+  // --- faults: disks, inodes, memory, pipes ------------------------------------------------
+  r.push_back({"fault_file_size_limit", [](Scratch& s) { return "ulimit -f 40; " + s.run("--out " + s.p("prev")); }, 74, "cannot write",
+               prev_keep});
+  r.push_back({"fault_full_disk_by_the_estimate", [](Scratch& s) {
+                 if (!s.mount_tmpfs("small", "size=256k")) return std::string();
+                 return s.run("--out " + s.p("small/run"));
+               }, 74, "are free there", prev_keep});
+  r.push_back({"fault_full_disk", [](Scratch& s) {
+                 if (!s.mount_tmpfs("small", "size=256k")) return std::string();
+                 return s.run("--max-disk-mb 100000 --out " + s.p("small/run"));
+               }, 74, "No space left on device", prev_keep});
+  r.push_back({"fault_no_inodes_left", [](Scratch& s) {
+                 if (!s.mount_tmpfs("few", "size=64m,nr_inodes=24")) return std::string();
+                 return s.run("--out " + s.p("few/run"));
+               }, 74, "No space left on device", prev_keep});
+  r.push_back({"fault_memory_limit", [](Scratch& s) {
+    if (kSanitized) return std::string();  // AddressSanitizer reserves terabytes of address space: no ulimit -v
+                 s.exp["defaults"]["report_step_s"] = 2e-6;
+                 s.exp["defaults"]["horizon_s"] = 2.0;
+                 s.save();
+                 return "ulimit -v 600000; " + s.run("--no-cost --jobs 2 --max-memory-mb 100000 --out " + s.p("prev"));
+               }, 71, "out of memory", prev_keep});
+  r.push_back({"fault_stdout_closed", [](Scratch& s) { return "{ sleep 0.3; " + T + " verify " + s.p("prev") + "; } | true"; }, 74,
+               "cannot write to standard output", prev_keep});
+  r.push_back({"fault_long_solver_call_interrupted", [](Scratch& s) {
+                 s.exp["cost"]["horizons_s"] = {999999};
+                 s.save();
+                 return s.run("--case free-motion/classical --out " + s.p("prev")) + " & pid=$!; sleep 1.5; kill -INT $pid; wait $pid";
+               }, 130, "interrupted", prev_keep});
+
+  // --- interrupts and kills in every phase -------------------------------------------------
+  for (const char* phase : {"validate", "simulate", "cost", "findings", "render", "report", "publish"}) {
+    r.push_back({std::string("interrupt_in_") + phase, [phase](Scratch& s) { return fault_in(s, phase, ""); }, 130, "interrupted",
+                 prev_keep});
+    r.push_back({std::string("sigterm_in_") + phase, [phase](Scratch& s) { return fault_in(s, phase, ":term"); }, 130, "interrupted",
+                 prev_keep});
+    r.push_back({std::string("kill_in_") + phase, [phase](Scratch& s) { return fault_in(s, phase, ":kill"); }, 137, "", prev_keep});
+  }
+  r.push_back({"interrupted_render_leaves_a_verifiable_run", [](Scratch& s) {
+                 return "TALUS_FAULT_AT=render " + T + " render " + s.p("prev") + " --no-video; test $? = 130 && " + T + " verify " + s.p("prev");
+               }, 0, "all files match", {"keep"}});
+  r.push_back({"render_then_report_verifies", [](Scratch& s) {
+                 return T + " render " + s.p("prev") + " --no-video && " + T + " report " + s.p("prev") + " && " + T + " verify " + s.p("prev");
+               }, 0, "all files match", {"keep"}});
+
+  // --- the two-rename fallback ---------------------------------------------------------------
+  auto dead_pid = [] {
+    const pid_t pid = ::fork();
+    if (pid == 0) ::_exit(0);
+    ::waitpid(pid, nullptr, 0);
+    return std::to_string(pid);
+  };
+  r.push_back({"fallback_verify_restores_the_previous_run", [dead_pid](Scratch& s) {
+                 fs::rename(s / "prev", s / (".prev.old-" + dead_pid()));
+                 return T + " verify " + s.p("prev");
+               }, 0, "restored", prev_keep});
+  r.push_back({"fallback_run_restores_the_previous_run", [dead_pid](Scratch& s) {
+                 fs::rename(s / "prev", s / (".prev.old-" + dead_pid()));
+                 return "TALUS_FAULT_AT=simulate " + s.run("--out " + s.p("prev"));
+               }, 130, "restored", prev_keep});
+  return r;
+}
+
+class Adversarial : public ::testing::TestWithParam<Row> {
+ public:
+  static void SetUpTestSuite() {
+    base_ = fs::temp_directory_path() / ("talus-adversarial-base-" + std::to_string(::getpid()));
+    fs::remove_all(base_);
+    fs::create_directories(base_);
+    std::ofstream(base_ / "exp.json") << base_experiment().dump(2);
+    const std::string run = T + " run " + (base_ / "exp.json").string() + " --no-progress ";
+    for (const auto& [args, out] : std::vector<std::pair<std::string, std::string>>{
+             {"--no-video --case free-motion/classical", "prev"}, {"--no-render --shard 1/2", "s1"}, {"--no-render --shard 2/2", "s2"}}) {
+      const Outcome o = talus::test::shell(run + args + " --out " + (base_ / out).string());
+      ASSERT_EQ(o.rc, 0) << o.output;
+    }
+  }
+  static void TearDownTestSuite() { fs::remove_all(base_); }
+  static fs::path base_;
+};
+fs::path Adversarial::base_;
+
+TEST_P(Adversarial, Row) {
+  const Row& row = GetParam();
+  Scratch s;
+  s.d = fs::temp_directory_path() / ("talus-adversarial-" + std::to_string(::getpid()) + "-" + row.name);
+  fs::remove_all(s.d);
+  fs::create_directories(s.d / "keep");
+  s.write("keep/notes.txt", "not talus's\n");
+  for (const char* f : {"prev", "s1", "s2"}) fs::copy(base_ / f, s.d / f, fs::copy_options::recursive);
+  s.save();
+  std::map<std::string, std::map<std::string, std::string>> before;
+  for (const auto& p : row.survive) before[p] = fingerprint(s.d / p);
+  const std::string cmd = row.setup(s);
+  if (cmd.empty()) {
+    fs::remove_all(s.d);
+    GTEST_SKIP() << "this machine cannot set up " << row.name
+                 << " (mounting a tmpfs needs CAP_SYS_ADMIN; ulimit -v does not work under AddressSanitizer)";
+  }
+  // a hang is a failure too: every row must finish within 60 s
+  s.write("cmd.sh", cmd + "\n");
+  const Outcome o = talus::test::shell("timeout -s KILL 60 bash -o pipefail " + s.p("cmd.sh"));
+  EXPECT_EQ(o.rc, row.rc) << cmd << "\n" << o.output;
+  EXPECT_NE(o.output.find(row.message), std::string::npos) << "expected \"" << row.message << "\" in:\n" << o.output;
+  if (row.rc != 0 && row.rc != 1) {
+    EXPECT_EQ(o.output.find("internal error"), std::string::npos) << o.output;
+  }
+  for (const auto& p : row.survive) EXPECT_EQ(fingerprint(s.d / p), before[p]) << p << " changed";
+  for (const auto& f : row.exist) EXPECT_TRUE(fs::is_regular_file(s.d / f)) << f << " missing";
+  // nothing outside the scratch folder's own names is left as a half-written run
+  for (const auto& e : fs::directory_iterator(s.d)) {
+    const std::string n = e.path().filename().string();
+    if (row.rc != 137) {
+      EXPECT_EQ(n.find(".staging-"), std::string::npos) << "left behind: " << n;
+    }
+    EXPECT_EQ(n.find(".old-"), std::string::npos) << "left behind: " << n;
+  }
+  if (!s.mounted.empty()) ::umount2(s.mounted.c_str(), MNT_DETACH);
+  fs::remove_all(s.d);
+}
+
+INSTANTIATE_TEST_SUITE_P(Corpus, Adversarial, ::testing::ValuesIn(rows()),
+                         [](const ::testing::TestParamInfo<Row>& info) {
+                           std::string n = info.param.name;
+                           for (char& c : n)
+                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+                           return n;
+                         });
+
+}  // namespace
