@@ -15,6 +15,8 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <string_view>
+#include <unordered_map>
 
 #include "io/errors.h"
 
@@ -35,13 +37,26 @@ void check_binary_stl(std::string_view b, const std::string& name) {
     fail(name, "truncated binary STL: " + std::to_string(n) + " faces need " + std::to_string(expected) + " bytes, the file has " + std::to_string(b.size()));
   if (b.size() > expected)
     fail(name, "corrupt binary STL: " + std::to_string(n) + " faces need " + std::to_string(expected) + " bytes, the file has " + std::to_string(b.size()) + " (not a binary STL?)");
+  // faces per vertex position: assimp's vertex joining and smooth normals compare every pair of
+  // vertices at one position, so a position shared by k faces costs k²; a surface has about 6
+  // (the shipped bones at most 13), so a cap keeps loading linear in the face count
+  std::unordered_map<std::string_view, std::uint32_t> valence;
+  valence.reserve(3ull * n);
   for (std::uint32_t f = 0; f < n; ++f) {
     float v[9];
-    std::memcpy(v, b.data() + 84 + 50ull * f + 12, sizeof v);  // skip the stored normal
+    const char* at = b.data() + 84 + 50ull * f + 12;  // skip the stored normal
+    std::memcpy(v, at, sizeof v);
     for (int k = 0; k < 9; ++k)
       if (!std::isfinite(v[k]) || std::fabs(v[k]) > kMaxMeshCoordinate) {
         std::ostringstream os;
         os << "face " << f << " vertex " << k / 3 << " has coordinate " << v[k] << " (expected finite, |x| <= " << kMaxMeshCoordinate << " m)";
+        fail(name, os.str());
+      }
+    for (int k = 0; k < 3; ++k)
+      if (++valence[std::string_view(at + 12 * k, 12)] > kMaxFacesPerVertex) {
+        std::ostringstream os;
+        os << "face " << f << " vertex " << k << " at (" << v[3 * k] << ", " << v[3 * k + 1] << ", " << v[3 * k + 2]
+           << ") is shared by more than " << kMaxFacesPerVertex << " faces (expected a surface mesh)";
         fail(name, os.str());
       }
   }

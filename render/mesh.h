@@ -18,6 +18,7 @@ struct Mesh {
 inline constexpr std::uintmax_t kMaxMeshBytes = 64u << 20;  // size cap of one mesh file
 inline constexpr std::uint32_t kMaxMeshFaces = 1000000;      // face cap of one mesh
 inline constexpr float kMaxMeshCoordinate = 10.0f;           // |coordinate| cap, m
+inline constexpr std::uint32_t kMaxFacesPerVertex = 1024;    // faces sharing one vertex position (keeps loading linear)
 
 // Loads a binary STL; a missing, unreadable, empty, truncated, oversized or corrupt file, or one
 // with non-finite or absurd vertices, throws MeshError whose message starts with the path.
