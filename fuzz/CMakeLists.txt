@@ -29,3 +29,10 @@ target_link_libraries(fuzz_mesh PRIVATE talus_render)
 
 talus_add_fuzzer(fuzz_model fuzz_model.cc)
 target_link_libraries(fuzz_model PRIVATE talus_runner)
+
+talus_add_fuzzer(fuzz_experiment fuzz_experiment.cc)
+target_link_libraries(fuzz_experiment PRIVATE talus_runner)
+target_compile_definitions(fuzz_experiment PRIVATE TALUS_FUZZ_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+talus_add_fuzzer(fuzz_merge_manifest fuzz_merge_manifest.cc)
+target_link_libraries(fuzz_merge_manifest PRIVATE talus_runner)
