@@ -15,6 +15,9 @@
 #include "app/commands.h"
 #include "io/io.h"
 #include "render/render.h"
+#include "runner/model.h"
+#include "render/settings.h"
+#include "render/scene.h"
 #include "reports/report.h"
 #include "runner/limits.h"
 #include "runner/merge.h"
@@ -62,6 +65,31 @@ struct RunArgs {
   long max_rows = runner::RunLimits{}.max_rows, max_memory_mb = 0, max_disk_mb = 0;
 };
 
+// every mesh of the placement follows and is anchored to a body or joint that each selected case's
+// model (after its overrides) has: a renamed joint is bad data before any work, not after it
+void check_placement_against_models(const runner::Experiment& ex, const std::vector<const runner::CaseSpec*>& cases,
+                                    const fs::path& exp_path) {
+  const render::RenderSettings s = render::parse_settings(ex.render, exp_path.string());
+  const fs::path pfile = s.placement.empty() ? render::default_placement() : fs::path(s.placement);
+  const render::Placement pl = render::load_placement(pfile);
+  for (const runner::CaseSpec* c : cases) {
+    runner::Errors errors;
+    const auto built = runner::build_model(ex.model_doc, c->model, errors);
+    if (!built) continue;  // reported by the validation already
+    const std::string where = pfile.string() + " (for case " + c->dir() + " of " + exp_path.string() + ")";
+    const render::Model model = render::parse_model(built->resolved, where);
+    for (const render::MeshPlacement& m : pl.meshes) {
+      const std::string& f = m.follows;
+      const bool ok = f.rfind("body:", 0) == 0 ? model.body(f.substr(5)) >= 0
+                      : f.rfind("link:", 0) == 0 ? model.joint(f.substr(5)) != nullptr
+                                                 : false;
+      if (!ok)
+        throw ConfigError(where + ": mesh " + m.name + ": expected \"follows\" to name a body or joint of the model, got \"" + f + "\"");
+      render::initial_mesh_transform(pl, m, model, where);  // ConfigError for an anchor the model lacks
+    }
+  }
+}
+
 int do_run(const RunArgs& a) {
   spdlog::set_level(spdlog::level::from_str(a.log_level));
   // from the first moment: an interrupt in any phase (validate, simulate, cost, findings, render,
@@ -91,6 +119,7 @@ int do_run(const RunArgs& a) {
     opt.shard_index = k - 1;
     opt.shard_count = n;
   }
+  if (!a.no_render) check_placement_against_models(ex, runner::select_cases(ex, opt), exp_path);
   if (runner::select_cases(ex, opt).empty()) throw UsageError("no case of " + exp_path.string() + " matches --study/--case/--shard");
   const fs::path out = a.out.empty() ? fs::path("runs") / ex.name : fs::path(a.out);
   io::fault_point("validate");

@@ -8,6 +8,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -280,6 +281,26 @@ std::vector<Row> rows() {
                "nothing.json", prev_keep});
   r.push_back({"special_oversized_experiment", [](Scratch& s) { return "TALUS_MAX_INPUT_BYTES=100 " + s.run("--out " + s.p("out")); }, 66,
                "TALUS_MAX_INPUT_BYTES", prev_keep});
+
+  r.push_back({"numbers_mesh_anchored_to_a_renamed_joint", [](Scratch& s) {
+                 s.exp["studies"][0]["cases"][0]["overrides"] = {{"joints/ankle/name", "talocrural"}};
+                 s.save();
+                 return T + " run " + s.p("exp.json") + " --no-progress --out " + s.p("prev") + " && echo RAN";
+               }, 65, "anchored to joint ankle, which the model lacks", prev_keep});
+  r.push_back({"special_mesh_of_100000_co_located_triangles", [](Scratch& s) {
+                 fs::create_directories(s / "meshes");
+                 for (const auto& e : fs::directory_iterator(TALUS_TEST_SOURCE_DIR "/assets/meshes"))
+                   fs::copy_file(e.path(), s / "meshes" / e.path().filename());
+                 const std::uint32_t n = 100000;
+                 std::string stl(84 + 50ull * n, '\0');
+                 std::memcpy(stl.data() + 80, &n, 4);
+                 const float tri[9] = {0.f, 0.f, 0.f, 0.01f, 0.f, 0.f, 0.f, 0.01f, 0.f};
+                 for (std::uint32_t f = 0; f < n; ++f) std::memcpy(stl.data() + 84 + 50ull * f + 12, tri, sizeof tri);
+                 s.write("meshes/r_foot.stl", stl);
+                 s.exp["render"]["placement"] = s.p("meshes/placement.json");
+                 s.save();
+                 return T + " run " + s.p("exp.json") + " --no-progress --out " + s.p("prev");
+               }, 65, "is shared by more than 1024 faces", prev_keep});
 
   // --- faults: disks, inodes, memory, pipes ------------------------------------------------
   r.push_back({"fault_file_size_limit", [](Scratch& s) { return "ulimit -f 40; " + s.run("--out " + s.p("prev")); }, 74, "cannot write",
