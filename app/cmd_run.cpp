@@ -103,7 +103,21 @@ int do_run(const RunArgs& a) {
   const fs::path exp_path = a.experiment.empty() ? default_experiment() : fs::path(a.experiment);
   // everything is validated before any work: the experiment, every case's model, render settings
   const runner::Experiment ex = runner::load_experiment(exp_path);
-  render::validate_settings(ex.render, exp_path.string());
+  try {
+    render::validate_settings(ex.render, exp_path.string());
+  } catch (const ConfigError& e) {
+    // "FILE: /render/...: expected ..." gets the line and column of the value in the experiment
+    const std::string msg = e.what(), prefix = exp_path.string() + ": /render";
+    const size_t end = msg.rfind(prefix, 0) == 0 ? msg.find(": ", prefix.size()) : std::string::npos;
+    if (end == std::string::npos) throw;
+    nlohmann::json::json_pointer ptr;
+    try {
+      ptr = nlohmann::json::json_pointer(msg.substr(exp_path.string().size() + 2, end - exp_path.string().size() - 2));
+    } catch (const nlohmann::json::exception&) {
+      throw e;
+    }
+    throw ConfigError(ex.doc.where(ptr) + msg.substr(end));
+  }
   if (!a.no_render) render::check_meshes(ex.render, exp_path.string());
   runner::RunOptions opt;
   opt.studies = a.studies;

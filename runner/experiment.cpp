@@ -1,5 +1,6 @@
 #include "runner/experiment.h"
 
+#include <map>
 #include <set>
 
 #include "io/paths.h"
@@ -10,7 +11,11 @@ namespace talus::runner {
 namespace {
 
 // horizon, reporting step and solver settings: defaults <- study defaults <- case
-void read_settings(ObjectReader& r, CaseSpec& c, std::vector<std::pair<std::string, json>>& overrides) {
+// where each override key was last set in the experiment ("file:line:col: /json/pointer")
+using OverrideSources = std::map<std::string, std::string>;
+
+void read_settings(ObjectReader& r, CaseSpec& c, std::vector<std::pair<std::string, json>>& overrides,
+                   OverrideSources& sources) {
   if (auto h = r.number("horizon_s", false, 0.0, 1e6, true)) c.horizon_s = *h;
   if (auto s = r.number("report_step_s", false, 0.0, 1e6, true)) c.report_step_s = *s;
   if (const json* sv = r.object("solver", false)) {
@@ -28,7 +33,10 @@ void read_settings(ObjectReader& r, CaseSpec& c, std::vector<std::pair<std::stri
     if (auto x = s.number("euler_stabilization_per_s", false, 0.0, 1e6)) c.euler_stabilization = *x;
   }
   if (const json* ov = r.object("overrides", false))
-    for (auto it = ov->begin(); it != ov->end(); ++it) overrides.emplace_back(it.key(), it.value());
+    for (auto it = ov->begin(); it != ov->end(); ++it) {
+      overrides.emplace_back(it.key(), it.value());
+      sources[it.key()] = r.doc().where(r.path("overrides") / it.key());
+    }
 }
 
 // applies "joints/<name>/<key>", "forces/<name>/<key>", "bodies/<name>/<key>" or "<key>" to the model
@@ -54,6 +62,40 @@ bool apply_override(json& model, const std::string& key, const json& value, std:
     }
   why = "the name of one of the model's " + group + " (no \"" + name + "\")";
   return false;
+}
+
+// the model pointer that override `key` set in `model` ("/joints/3/type"), or "" if none
+std::string override_pointer(const json& model, const std::string& key) {
+  const auto a = key.find('/');
+  if (a == std::string::npos) return "/" + key;
+  const auto b = key.find('/', a + 1);
+  if (b == std::string::npos) return "";
+  const std::string group = key.substr(0, a), name = key.substr(a + 1, b - a - 1), field = key.substr(b + 1);
+  if (!model.contains(group) || !model[group].is_array()) return "";
+  const json& arr = model[group];
+  for (size_t i = 0; i < arr.size(); ++i) {
+    const json& e = arr[i];
+    if (!e.is_object() || !e.contains("name") || !e["name"].is_string()) continue;
+    const std::string n = e["name"].get<std::string>();
+    if (n == name) return "/" + group + "/" + std::to_string(i) + "/" + field;
+  }
+  return "";
+}
+
+// "MODEL:L:C: /ptr: rest" -> "EXPERIMENT:L:C: /.../overrides/KEY: rest" when an override set /ptr
+std::string at_override(const std::string& msg, const std::string& model_file, const json& model,
+                        const OverrideSources& sources) {
+  if (msg.rfind(model_file + ":", 0) != 0) return msg;
+  const size_t ptr_at = msg.find(": /", model_file.size());
+  if (ptr_at == std::string::npos) return msg;
+  const size_t ptr_end = msg.find(": ", ptr_at + 2);
+  const std::string ptr = msg.substr(ptr_at + 2, ptr_end == std::string::npos ? std::string::npos : ptr_end - ptr_at - 2);
+  for (const auto& [key, where] : sources) {
+    const std::string p = override_pointer(model, key);
+    if (!p.empty() && (ptr == p || ptr.rfind(p + "/", 0) == 0))
+      return where + " (override of " + ptr + ")" + (ptr_end == std::string::npos ? "" : msg.substr(ptr_end));
+  }
+  return msg;
 }
 
 }  // namespace
@@ -92,9 +134,10 @@ Experiment load_experiment(const std::filesystem::path& file) {
 
   CaseSpec defaults;
   std::vector<std::pair<std::string, json>> default_overrides;
+  OverrideSources default_sources;
   if (const json* d = top.object("defaults", false)) {
     ObjectReader dr(ex.doc, *d, top.path("defaults"), errors, {"horizon_s", "report_step_s", "solver", "overrides"});
-    read_settings(dr, defaults, default_overrides);
+    read_settings(dr, defaults, default_overrides, default_sources);
   }
   if (const json* c = top.object("cost", false)) {
     ObjectReader cr(ex.doc, *c, top.path("cost"), errors, {"horizons_s", "studies"});
@@ -128,9 +171,10 @@ Experiment load_experiment(const std::filesystem::path& file) {
       s.string("description", false);
       CaseSpec sdefaults = defaults;
       auto s_overrides = default_overrides;
+      auto s_sources = default_sources;
       if (const json* d = s.object("defaults", false)) {
         ObjectReader dr(ex.doc, *d, s.path("defaults"), errors, {"horizon_s", "report_step_s", "solver", "overrides"});
-        read_settings(dr, sdefaults, s_overrides);
+        read_settings(dr, sdefaults, s_overrides, s_sources);
       }
       std::set<std::string> case_ids;
       if (const json* cases = s.array("cases")) {
@@ -141,13 +185,14 @@ Experiment load_experiment(const std::filesystem::path& file) {
           if (!c.ok()) continue;
           CaseSpec cs = sdefaults;
           auto overrides = s_overrides;
+          auto sources = s_sources;
           auto cid = c.string("id");
           if (cid) if (const std::string why = io::name_problem(*cid, false); !why.empty()) { c.error("id", why, c.get("id")); cid.reset(); }
           if (cid && !case_ids.insert(*cid).second) { c.error("id", "a case id not used before in this study", c.get("id")); cid.reset(); }
           cs.study = study.id;
           cs.id = cid.value_or("");
           cs.label = c.string("label", false).value_or(cs.id);
-          read_settings(c, cs, overrides);
+          read_settings(c, cs, overrides, sources);
           if (cs.report_step_s > cs.horizon_s)
             errors.add(ex.doc.where(cp) + ": expected report_step_s <= horizon_s, got " + json(cs.report_step_s).dump() + " > " + json(cs.horizon_s).dump());
           else if (cs.horizon_s / cs.report_step_s > 2e7)
@@ -165,9 +210,12 @@ Experiment load_experiment(const std::filesystem::path& file) {
             Errors model_errors;
             build_model(ex.model_doc, cs.model, model_errors);
             if (!model_errors.empty()) {
-              try { model_errors.throw_if_any(); } catch (const ConfigError& e) {
-                errors.add(std::string(e.what()) + "\n  (in the model as overridden by " + ex.doc.where(cp) + ", case " + cs.dir() + ")");
-              }
+              // an error in a value that an override set points at the override in the experiment,
+              // not at the model file's line that the override replaced
+              std::string text;
+              for (const std::string& m : model_errors.messages())
+                text += (text.empty() ? "" : "\n") + at_override(m, ex.model_doc.file(), cs.model, sources);
+              errors.add(text + "\n  (in the model as overridden by " + ex.doc.where(cp) + ", case " + cs.dir() + ")");
             }
           }
           study.cases.push_back(std::move(cs));

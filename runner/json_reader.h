@@ -21,6 +21,7 @@ class Errors {
   void add(std::string msg) { list_.push_back(std::move(msg)); }
   bool empty() const { return list_.empty(); }
   size_t size() const { return list_.size(); }
+  const std::vector<std::string>& messages() const { return list_; }
   // throws ConfigError with every message on its own line
   void throw_if_any() const;
  private:

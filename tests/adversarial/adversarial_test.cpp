@@ -97,6 +97,7 @@ struct Row {
   const char* message;    // fragment the output must contain ("" = none)
   std::vector<std::string> survive;  // paths (relative to the scratch folder) that must be byte-identical after
   std::vector<std::string> exist = {};  // files that must exist after
+  std::string absent = "";  // a fragment the output must not contain ("" = none)
 };
 
 // a model file without joints: one free body under gravity
@@ -153,12 +154,19 @@ std::vector<Row> rows() {
   r.push_back({"types_studies_object", exp_edit([](json& e) { e["studies"] = json::object(); }), 65, "/studies: expected", prev_keep});
   r.push_back({"types_model_number", exp_edit([](json& e) { e["model"] = 3; }), 65, "/model: expected a string", prev_keep});
   r.push_back({"types_mass_string", [](Scratch& s) { return case_override(s, "bodies/main_foot/mass_kg", "heavy"); }, 65,
-               "mass_kg: expected", prev_keep});
+               "/bodies/1/mass_kg): expected a number", prev_keep});
   r.push_back({"types_msaa_8_is_valid", [](Scratch& s) {
                  s.exp["render"]["msaa"] = 8;
                  s.save();
                  return T + " run " + s.p("exp.json") + " --no-progress --no-cost --case free-motion/classical --no-video --out " + s.p("out");
                }, 0, "", prev_keep, {"out/free-motion/classical/frames/sagittal-t0.000.png"}});
+
+  r.push_back({"types_render_setting_has_line_and_column", [](Scratch& s) {
+                 json e = s.exp;
+                 e.erase("render");
+                 s.write("exp.json", "{\"render\": {\"msaa\": 3},\n" + e.dump().substr(1));  // the first key, on line 1
+                 return T + " run " + s.p("exp.json") + " --no-progress --out " + s.p("out");
+               }, 65, "exp.json:1:21: /render/msaa: expected 1, 2, 4 or 8", prev_keep, {}, "exp.json: /render"});
 
   // --- absurd numbers ----------------------------------------------------------------------
   r.push_back({"numbers_horizon_1e300", exp_edit([](json& e) { e["defaults"]["horizon_s"] = 1e300; }), 65, "/defaults/horizon_s", prev_keep});
@@ -169,6 +177,12 @@ std::vector<Row> rows() {
                "--max-memory-mb", prev_keep});
   r.push_back({"numbers_disk_over_limit", exp_edit([](json& e) { e["defaults"]["report_step_s"] = 1e-5; }, "--max-disk-mb 1"), 65,
                "--max-disk-mb", prev_keep});
+  r.push_back({"messages_override_error_points_at_the_experiment",
+               [](Scratch& s) { return case_override(s, "bodies/main_foot/mass_kg", -1); }, 65,
+               "/studies/0/cases/0/overrides/bodies~1main_foot~1mass_kg (override of /bodies/1/mass_kg): expected", prev_keep, {},
+               "foot_leg.json"});
+  r.push_back({"messages_one_bad_body_field_is_one_error", [](Scratch& s) { return case_override(s, "bodies/main_foot/inertia_kg_m2", "x"); }, 65,
+               "inertia_kg_m2", prev_keep, {}, "expected the name of a body"});
   r.push_back({"numbers_negative_mass", [](Scratch& s) { return case_override(s, "bodies/main_foot/mass_kg", -1); }, 65, "mass_kg", prev_keep});
   r.push_back({"numbers_inertia_violates_triangle_inequality",
                [](Scratch& s) { return case_override(s, "bodies/main_foot/inertia_kg_m2", json::array({1.0, 0.01, 0.01})); }, 65,
@@ -306,7 +320,7 @@ std::vector<Row> rows() {
   r.push_back({"fault_file_size_limit", [](Scratch& s) { return "ulimit -f 40; " + s.run("--out " + s.p("prev")); }, 74, "cannot write",
                prev_keep});
   r.push_back({"fault_full_disk_by_the_estimate", [](Scratch& s) {
-                 if (!s.mount_tmpfs("small", "size=256k")) return std::string();
+                 if (!s.mount_tmpfs("small", "size=128k")) return std::string();
                  return s.run("--out " + s.p("small/run"));
                }, 74, "are free there", prev_keep});
   r.push_back({"fault_full_disk", [](Scratch& s) {
@@ -410,6 +424,9 @@ TEST_P(Adversarial, Row) {
     EXPECT_EQ(o.output.find("internal error"), std::string::npos) << o.output;
   }
   for (const auto& p : row.survive) EXPECT_EQ(fingerprint(s.d / p), before[p]) << p << " changed";
+  if (!row.absent.empty()) {
+    EXPECT_EQ(o.output.find(row.absent), std::string::npos) << o.output;
+  }
   for (const auto& f : row.exist) EXPECT_TRUE(fs::is_regular_file(s.d / f)) << f << " missing";
   // nothing outside the scratch folder's own names is left as a half-written run
   for (const auto& e : fs::directory_iterator(s.d)) {
