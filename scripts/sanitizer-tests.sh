@@ -2,7 +2,8 @@
 # The sanitizer pass of CI (.ci/run): the unit and integration tests (ctest), built with the
 # fuzzers' clang under AddressSanitizer and UndefinedBehaviorSanitizer in their own folder, and
 # run. Any report (a memory error, a leak, undefined behaviour) aborts the program that has it,
-# so the test fails: the pass succeeds only with zero reports.
+# so the test fails: the pass succeeds only with zero reports. (Warnings are the GCC build's
+# business: clang warns about other things, and they are not sanitizer reports.)
 #
 #   scripts/sanitizer-tests.sh            build build-asan/ and run every test
 # Environment: TALUS_ASAN_BUILD (build folder, default build-asan), JOBS (default 2),
@@ -15,7 +16,7 @@ jobs=${JOBS:-2}
 flags="-O1 -gline-tables-only -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer"
 start=$(date +%s)
 cmake -S "$root" -B "$build" -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
-  -DCMAKE_BUILD_TYPE=None -DCMAKE_COMPILE_WARNING_AS_ERROR=ON \
+  -DCMAKE_BUILD_TYPE=None -DCMAKE_COMPILE_WARNING_AS_ERROR=OFF \
   -DCMAKE_C_FLAGS="$flags" -DCMAKE_CXX_FLAGS="$flags" \
   -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" >"$build.configure.log" 2>&1 ||
   { cat "$build.configure.log" >&2; echo "sanitizers: configure failed" >&2; exit 1; }
