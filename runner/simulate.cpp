@@ -159,6 +159,13 @@ CaseResult run_case(const CaseSpec& spec, const io::JsonDoc& model_doc, bool out
     if (integ) {
       try { res.counters = integ->counters(); } catch (const core::SolverError&) {}
     }
+    // CVODE's code alone does not say why: name the cause talus knows of
+    if (res.interrupted)
+      res.error += " (interrupted)";
+    else if (res.counters.bad_states > 0)
+      res.error += " (the constraint equations were singular or nearly so in " + std::to_string(res.counters.bad_states) +
+                   " evaluations of the accelerations: look for parallel or zero joint axes, redundant joints, or masses "
+                   "and inertias too small for the solver tolerances)";
   }
   res.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (progress) { progress->t = res.ok ? horizon_s : progress->t.load(); progress->state = res.ok ? 2 : 3; }

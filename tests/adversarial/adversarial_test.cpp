@@ -183,6 +183,12 @@ std::vector<Row> rows() {
                "foot_leg.json"});
   r.push_back({"messages_one_bad_body_field_is_one_error", [](Scratch& s) { return case_override(s, "bodies/main_foot/inertia_kg_m2", "x"); }, 65,
                "inertia_kg_m2", prev_keep, {}, "expected the name of a body"});
+  r.push_back({"messages_parallel_axes_name_the_cause", [](Scratch& s) {
+                 s.exp["studies"][0]["cases"][0]["overrides"] = {{"joints/ankle/type", "universal"}, {"joints/ankle/link_length_m", 0},
+                                                                  {"joints/ankle/axis_j", {{"along", "x"}, {"tilt_deg", {{"y", 19.8}, {"z", 35.3}}}}}};
+                 s.save();
+                 return s.run("--case free-motion/classical --no-cost --out " + s.p("out"));
+               }, 2, "parallel or zero joint axes", prev_keep, {"out/manifest.json"}});
   r.push_back({"numbers_negative_mass", [](Scratch& s) { return case_override(s, "bodies/main_foot/mass_kg", -1); }, 65, "mass_kg", prev_keep});
   r.push_back({"numbers_inertia_violates_triangle_inequality",
                [](Scratch& s) { return case_override(s, "bodies/main_foot/inertia_kg_m2", json::array({1.0, 0.01, 0.01})); }, 65,
