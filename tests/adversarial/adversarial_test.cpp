@@ -100,6 +100,9 @@ struct Row {
   std::string absent = "";  // a fragment the output must not contain ("" = none)
 };
 
+// gtest names a row by its name
+void PrintTo(const Row& row, std::ostream* os) { *os << row.name; }
+
 // a model file without joints: one free body under gravity
 std::string free_body_model() {
   json m = json::parse(std::ifstream(TALUS_TEST_SOURCE_DIR "/experiments/models/foot_leg.json"));
