@@ -1,5 +1,6 @@
 #include "core/cvode_integrator.h"
 
+#include <cstdlib>
 #include <cvode/cvode.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
@@ -12,8 +13,13 @@ namespace {
 
 // one checked wrapper: a negative flag becomes a SolverError naming the call and CVODE's message
 void check(int flag, const char* call) {
-  if (flag < 0)
-    throw SolverError(std::string(call) + " failed: " + CVodeGetReturnFlagName(flag));
+  if (flag < 0) {
+    // SUNDIALS allocates the name with malloc; the caller frees it
+    char* name = CVodeGetReturnFlagName(flag);
+    const std::string what = std::string(call) + " failed: " + (name ? name : "unknown flag");
+    std::free(name);
+    throw SolverError(what);
+  }
 }
 template <class T>
 T* check_ptr(T* p, const char* call) {
