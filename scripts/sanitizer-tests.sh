@@ -15,11 +15,12 @@ jobs=${JOBS:-2}
 # -O1: quick to compile, fast enough to run; line tables are enough for the reports' stacks
 flags="-O1 -gline-tables-only -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer"
 start=$(date +%s)
+mkdir -p "$build"
 cmake -S "$root" -B "$build" -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
   -DCMAKE_BUILD_TYPE=None -DCMAKE_COMPILE_WARNING_AS_ERROR=OFF \
   -DCMAKE_C_FLAGS="$flags" -DCMAKE_CXX_FLAGS="$flags" \
-  -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" >"$build.configure.log" 2>&1 ||
-  { cat "$build.configure.log" >&2; echo "sanitizers: configure failed" >&2; exit 1; }
+  -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" >"$build/configure.log" 2>&1 ||
+  { cat "$build/configure.log" >&2; echo "sanitizers: configure failed" >&2; exit 1; }
 cmake --build "$build" -j"$jobs"
 built=$(date +%s)
 # a report ends the program with an error (halt_on_error, -fno-sanitize-recover); leaks count
