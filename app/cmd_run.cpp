@@ -66,12 +66,15 @@ struct RunArgs {
   long max_rows = runner::RunLimits{}.max_rows, max_memory_mb = 0, max_disk_mb = 0;
 };
 
-// every mesh of the placement follows and is anchored to a body or joint that each selected case's
+// every mesh of the experiment's placement follows and is anchored to a body or joint that each selected case's
 // model (after its overrides) has: a renamed joint is bad data before any work, not after it
 void check_placement_against_models(const runner::Experiment& ex, const std::vector<const runner::CaseSpec*>& cases,
                                     const fs::path& exp_path) {
   const render::RenderSettings s = render::parse_settings(ex.render, exp_path.string());
-  const fs::path pfile = s.placement.empty() ? render::default_placement() : fs::path(s.placement);
+  // without a placement of its own, a model the default placement does not fit is drawn with its
+  // own shapes (render/case_scene.cpp); an experiment that names a placement must fit it
+  if (s.placement.empty()) return;
+  const fs::path pfile = s.placement;
   const render::Placement pl = render::load_placement(pfile);
   for (const runner::CaseSpec* c : cases) {
     runner::Errors errors;

@@ -11,7 +11,7 @@
 #include "render/case_scene.h"
 #include "render/render.h"
 #include "render/settings.h"
-#include "render/synthetic_run.h"
+#include "tests/render/synthetic_run.h"
 #include "render/video.h"
 
 namespace fs = std::filesystem;

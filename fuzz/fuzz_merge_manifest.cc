@@ -20,7 +20,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     // a small shard: one case folder with one file
     fs::remove_all(root);
     talus::io::write_file(root / "shard" / "experiment.json", "{}\n");
-    talus::io::write_file(root / "shard" / "free-motion" / "classical" / "model.json", "{}\n");
+    talus::io::write_file(root / "shard" / "study-a" / "case-1" / "model.json", "{}\n");
     return true;
   }();
   (void)ready;
@@ -38,8 +38,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   // confinement: the shard's folder holds only what the setup wrote and manifest.json
   for (const auto& e : fs::recursive_directory_iterator(root / "shard")) {
     const std::string rel = e.path().lexically_relative(root / "shard").generic_string();
-    if (rel != "experiment.json" && rel != "free-motion" && rel != "free-motion/classical" &&
-        rel != "free-motion/classical/model.json" && rel != "manifest.json")
+    if (rel != "experiment.json" && rel != "study-a" && rel != "study-a/case-1" &&
+        rel != "study-a/case-1/model.json" && rel != "manifest.json")
       __builtin_trap();
   }
   return 0;

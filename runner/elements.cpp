@@ -133,6 +133,7 @@ std::optional<int> ElementReader::body(const std::string& key) {
       read_bodies_.emplace_back(key, static_cast<int>(k));
       return static_cast<int>(k);
     }
+  if (invalid_bodies && invalid_bodies->count(*n)) return std::nullopt;  // reported with the body
   std::string known;
   for (const auto& b : names_) known += (known.empty() ? "" : ", ") + b;
   r_.error(key, "the name of a body (" + known + ")", r_.get(key));

@@ -9,6 +9,7 @@
 #include <functional>
 #include <memory>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -79,6 +80,9 @@ class ElementReader {
                 const std::vector<std::string>& body_names, std::optional<Eigen::Vector3d> gravity, bool body_frame,
                 json& resolved);
   std::optional<int> body(const std::string& key);
+  // bodies named in the file whose own fields are bad: they were reported there, so a reference
+  // to one is not reported again
+  const std::set<std::string>* invalid_bodies = nullptr;
   // a point or an axis, global at the initial configuration; with "frame": "body" it is given in
   // the frame of the body its KeySpec names (read first with body())
   std::optional<Eigen::Vector3d> point(const std::string& key);

@@ -115,6 +115,7 @@ std::optional<Model> build_model(const io::JsonDoc& doc, const json& model, Erro
       if (jname && element_names.count(*jname)) { j.error("name", "a name not used by another joint or force element", j.get("name")); continue; }
       json rj = {{"name", jname.value_or("")}, {"type", type}};
       ElementReader er(j, jt->keys, bodies, body_names, gravity, frame == "body", rj);
+      er.invalid_bodies = &invalid_bodies;
       std::unique_ptr<core::Constraint> c = jt->build(er);
       if (!c) continue;
       for (const auto& t : er.turns()) turns.push_back({sys.constraints().size(), t});
@@ -152,6 +153,7 @@ std::optional<Model> build_model(const io::JsonDoc& doc, const json& model, Erro
       if (element_names.count(name)) { f.error("name", "a name not used by another joint or force element", f.get("name")); continue; }
       json rf = {{"name", fname.value_or("")}, {"type", type}, {"enabled", enabled}};
       ElementReader er(f, ft->keys, bodies, body_names, gravity, false, rf);
+      er.invalid_bodies = &invalid_bodies;
       std::unique_ptr<core::ForceElement> e = ft->build(er);
       if (!e) continue;
       e->name = name;

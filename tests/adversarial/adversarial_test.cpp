@@ -64,7 +64,8 @@ json base_experiment() {
   e["cost"] = {{"horizons_s", {0.02, 0.05}}, {"studies", {"free-motion"}}};
   e["studies"] = json::array({e["studies"][0]});
   e["render"] = {{"width", 64}, {"height", 48}, {"msaa", 1}, {"cameras", {"sagittal"}},
-                 {"snapshot_times_s", {0.0, 0.05}}, {"strip", false}, {"video", {{"enabled", false}}}};
+                 {"snapshot_times_s", {0.0, 0.05}}, {"strip", false}, {"video", {{"enabled", false}}},
+                 {"placement", "assets/meshes/placement.json"}};  // as the paper's experiment names it
   return e;
 }
 
@@ -351,6 +352,7 @@ std::vector<Row> rows() {
                "cannot write to standard output", prev_keep});
   r.push_back({"fault_long_solver_call_interrupted", [](Scratch& s) {
                  s.exp["cost"]["horizons_s"] = {999999};
+                 s.exp["defaults"]["solver"]["max_steps"] = 1000000000;  // the cost run never ends by itself
                  s.save();
                  return s.run("--case free-motion/classical --out " + s.p("prev")) + " & pid=$!; sleep 1.5; kill -INT $pid; wait $pid";
                }, 130, "interrupted", prev_keep});

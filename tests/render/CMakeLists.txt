@@ -1,10 +1,13 @@
 # tests of the renderer
+# the synthetic runs (a fixture of the tests and of bench/render_bench, not of the production library)
+add_library(talus_render_fixture STATIC synthetic_run.cpp)
+target_link_libraries(talus_render_fixture PUBLIC talus_render)
 add_executable(render_tool render_tool.cpp)
-target_link_libraries(render_tool PRIVATE talus_render)
+target_link_libraries(render_tool PRIVATE talus_render_fixture)
 set_target_properties(render_tool PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 
 add_executable(render_test render_test.cpp)
-target_link_libraries(render_test PRIVATE talus_render GTest::gtest_main)
+target_link_libraries(render_test PRIVATE talus_render_fixture GTest::gtest_main)
 target_compile_definitions(render_test PRIVATE
   TALUS_RENDER_TOOL="$<TARGET_FILE:render_tool>"
   TALUS_BINARY="$<TARGET_FILE:talus>"

@@ -21,7 +21,7 @@
 #include "render/render.h"
 #include "render/settings.h"
 #include "render/video.h"
-#include "render/synthetic_run.h"
+#include "tests/render/synthetic_run.h"
 
 namespace fs = std::filesystem;
 using namespace talus;

@@ -14,7 +14,7 @@
 #include "render/png_io.h"
 #include "render/render.h"
 #include "render/settings.h"
-#include "render/synthetic_run.h"
+#include "tests/render/synthetic_run.h"
 
 int main(int argc, char** argv) {
   using namespace talus::render;

@@ -19,10 +19,6 @@ const std::regex kPaperNames(R"(free-motion|range-of-motion|link-length|classica
 
 // still naming the paper, owned by other work (to be emptied)
 const std::set<std::string> kKnown = {
-    "render/case_scene.cpp",     // falls back to the body "main_foot" when the model has no "observe"
-    "render/scene.h",            // comments about the ankle
-    "render/synthetic_run.cpp",  // a test fixture inside the production library (the paper's model)
-    "render/synthetic_run.h",
     "bench/accuracy_bench.cpp",  // compares the paper's cases with a joint-coordinate formulation
     "bench/render_bench.cpp",    // renders the paper set
 };

@@ -1,4 +1,4 @@
-#include "render/synthetic_run.h"
+#include "tests/render/synthetic_run.h"
 
 #include <cmath>
 #include <cstdio>
