@@ -73,7 +73,7 @@ CaseResult run_case(const CaseSpec& spec, const io::JsonDoc& model_doc, bool out
         for (const char* x : {".x", ".y", ".z"}) attachment_cols.push_back(c->name + "." + a.name + x);
       }
     core::State s;
-    double e0_total = 0.0, e0_mech = 0.0;
+    double e0_total = 0.0, e0_mech = 0.0, max_balance = 0.0, energy_scale = 0.0;
 
     // one output row at the integrator's current state
     auto row = [&](double t, const double* y, bool first) {
@@ -96,7 +96,11 @@ CaseResult run_case(const CaseSpec& spec, const io::JsonDoc& model_doc, bool out
       res.euler_norm_max_dev = std::max(res.euler_norm_max_dev, euler_dev);
       res.euler_norm_drift = euler_dev;  // the last row's is kept
       const double balance = total - e0_total;
-      res.energy_drift = std::max(res.energy_drift, std::abs(balance) / std::max(std::abs(e0_mech), 1e-300));
+      // relative to the energies in play: |E(0)|, or the largest kinetic + stored energy + work
+      // where E(0) is near 0 (a body released at the height where its potential is 0)
+      max_balance = std::max(max_balance, std::abs(balance));
+      energy_scale = std::max({energy_scale, std::abs(e0_mech), kin + std::abs(sto) + std::abs(work)});
+      res.energy_drift = max_balance / std::max(energy_scale, 1e-300);
       ++res.rows;
       if (!outputs) return;
       const core::BodyState& b = s[ob];

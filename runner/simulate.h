@@ -18,7 +18,7 @@ struct CaseResult {
   double wall_s = 0.0;
   double horizon_s = 0.0;
   double max_constraint_norm = 0.0;
-  double energy_drift = 0.0;       // max |energy_balance| / |E(0)|  (E = kinetic + potential)
+  double energy_drift = 0.0;       // max |energy_balance| / max(|E(0)|, max(kinetic + stored + |work|))
   double euler_norm_drift = 0.0;   // |‖p(T)‖ - 1| at the horizon, max over bodies
   double euler_norm_max_dev = 0.0; // max over the reporting instants of |‖p‖ - 1|
   long rows = 0;
