@@ -1,5 +1,5 @@
 // A rigid body: centre of mass r and Euler parameters p at the initial configuration,
-// mass and principal inertia in its body frame ξηζ (SPEC §1-2).
+// mass and principal inertia in its body frame ξηζ (docs/equations.md, "Conventions").
 #pragma once
 #include <string>
 

@@ -1,4 +1,4 @@
-// Joint damper (SPEC §4, Eq. 34): m^d = -j_h (ω_moving - ω_reference) on the moving body and
+// Joint damper (docs/equations.md, "Joint damper", Eq. 34): m^d = -j_h (ω_moving - ω_reference) on the moving body and
 // -m^d on the reference body. Its power -j_h |ω_rel|² is never positive.
 #pragma once
 #include "core/force_element.h"

@@ -1,4 +1,4 @@
-// Small vector helpers shared by the core: skew matrices and Euler parameters (SPEC §3).
+// Small vector helpers shared by the core: skew matrices and Euler parameters (docs/equations.md, "Conventions").
 #pragma once
 #include <Eigen/Dense>
 

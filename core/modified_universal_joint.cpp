@@ -18,7 +18,7 @@ void ModifiedUniversalJoint::phi(const State& s, Eigen::Ref<Eigen::VectorXd> out
   const BodyState &bi = s[g_.i], &bj = s[g_.j];
   const Vec3 d = bj.point(g_.sPj) - bi.point(g_.sPi);
   const Vec3 si = bi.A * g_.si, sj = bj.A * g_.sj;
-  out(0) = (d.dot(d) - l_ * l_) / (2.0 * l_);   // Eq. 25 (row 1 scaled by 1/2l), rows as corrected in SPEC §3
+  out(0) = (d.dot(d) - l_ * l_) / (2.0 * l_);   // Eq. 25 (row 1 scaled by 1/2l), rows as corrected in docs/equations.md, "Universal joints"
   out(1) = si.dot(sj) - c_ij_;
   out(2) = si.dot(d) - c_id_;
   out(3) = sj.dot(d) - c_jd_;

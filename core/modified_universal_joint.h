@@ -1,4 +1,4 @@
-// Modified universal joint (the paper's Sect. 3 with SPEC §3's corrections): a massless link
+// Modified universal joint (the paper's Sect. 3 with the corrections of docs/equations.md, "Universal joints"): a massless link
 // of length l joins P_j on body j (talocrural) to P_i on body i (talocalcaneal); s_j and s_i
 // keep their angle and their angles to the link vector d = r_j + s_j^P - r_i - s_i^P.
 //   Φ = { dᵀd - l² ; s_i·s_j - s_i0·s_j0 ; s_i·d - s_i0·d0 ; s_j·d - s_j0·d0 }   (4 equations)

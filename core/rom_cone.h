@@ -1,4 +1,4 @@
-// Range-of-motion circumduction cone (SPEC §4, the paper's Sect. 4, Eqs. 33-38).
+// Range-of-motion circumduction cone (docs/equations.md, "Range-of-motion cone"; the paper's Sect. 4, Eqs. 33-38).
 // Joint frame u_ξ, u_η, u_ζ = u_ξ × u_η fixed in the reference body; u_r fixed in the moving body.
 //   longitude ψ = atan2(u_r·u_η, u_r·u_ξ) in [0, 2π), latitude σ = angle(u_r, u_ζ)
 //   σ_max(ψ): periodic piecewise-linear through knots; κ = σ - σ_max, r = κ/Δσ

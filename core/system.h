@@ -1,4 +1,4 @@
-// A constrained multibody system in Cartesian coordinates with Euler parameters (SPEC §1, §3).
+// A constrained multibody system in Cartesian coordinates with Euler parameters (docs/equations.md).
 // The System hands each constraint its rows, assembles M, D, γ and g, and solves Eq. (1):
 //   [M Dᵀ; D 0] (v̇, λ) = (g, γ - 2αΦ̇ - β²Φ)
 // M is block diagonal (m_k I, J_k = A_k J'_k A_kᵀ), so the solve goes through the Schur complement

@@ -1,4 +1,4 @@
-// Classical universal joint (Anderson & Pandy; SPEC §3, Eqs. 10, 15, 19): the joint centre P is
+// Classical universal joint (Anderson & Pandy; docs/equations.md, "Universal joints", Eqs. 10, 15, 19): the joint centre P is
 // shared by both bodies and the axes s_i (body i) and s_j (body j) keep their initial angle.
 //   Φ = { r_j + s_j^P - r_i - s_i^P ; s_i·s_j - s_i0·s_j0 }       (4 equations)
 #pragma once

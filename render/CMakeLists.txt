@@ -1,4 +1,4 @@
-# owned by the renderer work (issue 4)
+# the off-screen renderer (README "Layout")
 pkg_check_modules(TALUS_GL REQUIRED IMPORTED_TARGET osmesa egl)
 pkg_check_modules(TALUS_AV REQUIRED IMPORTED_TARGET libavcodec libavformat libavutil libswscale)
 pkg_check_modules(TALUS_PNG REQUIRED IMPORTED_TARGET libpng)

@@ -1,4 +1,4 @@
-// Public interface of the off-screen renderer (issue 4): snapshots, composite strips and videos of a run folder.
+// Public interface of the off-screen renderer snapshots, composite strips and videos of a run folder.
 #pragma once
 #include <filesystem>
 #include <string>
