@@ -213,8 +213,16 @@ Settings parse_settings(const json& root, const std::string& file) { return pars
 
 Settings load_settings(const fs::path& file) { return parse(load_json(file)); }
 
+namespace {
+// an element output's name without its element: "ankle_rom.kappa_deg" -> "kappa_deg"
+std::string leaf_of(const std::string& c) {
+  const size_t dot = c.rfind('.');
+  return dot == std::string::npos ? c : c.substr(dot + 1);
+}
+}  // namespace
+
 std::string column_class(const std::string& c) {
-  const std::string leaf = c.substr(c.rfind('.') == std::string::npos ? 0 : c.rfind('.') + 1);
+  const std::string leaf = leaf_of(c);
   if (leaf == "constraint_norm" || leaf == "euler_norm_dev") return "diagnostics";
   if (leaf == "m_mr" || leaf == "m_d" || ends_with(leaf, "_N_m")) return "moments";
   if (leaf == "x" || leaf == "y" || leaf == "z" || ends_with(leaf, "_m")) return "positions";
@@ -228,7 +236,7 @@ std::string column_class(const std::string& c) {
 }
 
 std::string unit_of(const std::string& c) {
-  const std::string leaf = c.substr(c.rfind('.') == std::string::npos ? 0 : c.rfind('.') + 1);
+  const std::string leaf = leaf_of(c);
   if (leaf == "t" || leaf == "time" || ends_with(leaf, "_s")) {
     if (ends_with(leaf, "_N_m_s")) return "N·m·s";
     if (ends_with(leaf, "_m_s")) return "m/s";
