@@ -214,7 +214,7 @@ Settings parse_settings(const json& root, const std::string& file) { return pars
 Settings load_settings(const fs::path& file) { return parse(load_json(file)); }
 
 namespace {
-// an element output's name without its element: "ankle_rom.kappa_deg" -> "kappa_deg"
+// an element output's name without its element: "cone.kappa_deg" -> "kappa_deg"
 std::string leaf_of(const std::string& c) {
   const size_t dot = c.rfind('.');
   return dot == std::string::npos ? c : c.substr(dot + 1);
