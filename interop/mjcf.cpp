@@ -13,6 +13,7 @@
 #include <cmath>
 #include <deque>
 #include <map>
+#include <functional>
 #include <optional>
 #include <set>
 
@@ -81,41 +82,23 @@ MjcfResult export_mjcf(const json& model, const std::string& doc_file, bool part
     throw ConfigError(msg);
   }
 
+  double link_mass = 1e300, link_inertia = 1e300;
+  for (size_t k = 0; k < t.names.size(); ++k) {
+    link_mass = std::min(link_mass, 1e-9 * t.mass[k]);
+    link_inertia = std::min(link_inertia, 1e-9 * t.inertia[k].minCoeff());
+  }
   // the tree, depth first in body order; joints in the child body, in its frame
   const auto children = t.children();
   const size_t nb = t.names.size();
   std::vector<double> qvel;
   std::string bodies_xml;
-  std::function<void(int, int)> write_body = [&](int k, int depth) {
-    const size_t uk = static_cast<size_t>(k);
-    const std::string ind(static_cast<size_t>(2 * depth + 4), ' ');
-    const int p = t.parent[uk];
-    Vector3d pos = t.poses[uk].r;
-    Quaterniond qr = t.poses[uk].q;
-    if (p >= 0) {
-      const Pose& pp = t.poses[static_cast<size_t>(p)];
-      pos = pp.A().transpose() * (t.poses[uk].r - pp.r);
-      qr = pp.q.conjugate() * t.poses[uk].q;
-    }
-    bodies_xml += ind + "<body name=\"" + xml_escape(t.names[uk]) + "\" pos=\"" + vec(pos) + "\" quat=\"" + quat(qr.normalized()) + "\">\n";
-    bodies_xml += ind + "  <inertial pos=\"0 0 0\" mass=\"" + num(t.mass[uk]) + "\" diaginertia=\"" + vec(t.inertia[uk]) + "\"/>\n";
-    const Matrix3d Ak = t.poses[uk].A();
-    if (t.free_body[uk]) {
-      bodies_xml += ind + "  <freejoint name=\"" + xml_escape(t.names[uk]) + "_free\"/>\n";
-      const Vector3d wl = Ak.transpose() * t.omega[uk];
-      for (double x : {t.vel[uk].x(), t.vel[uk].y(), t.vel[uk].z(), wl.x(), wl.y(), wl.z()}) qvel.push_back(x);
-    }
-    for (const TreeJoint& j : t.joints_of(k)) {
-      bodies_xml += ind + "  <joint name=\"" + xml_escape(j.name) + "\" type=\"" + j.type + "\" pos=\"" + vec(Ak.transpose() * (j.anchor - t.poses[uk].r)) + "\"";
-      if (j.type == "hinge") bodies_xml += " axis=\"" + vec(Ak.transpose() * j.axis) + "\"";
-      bodies_xml += "/>\n";
-    }
-    for (double r : t.rates_of(k)) qvel.push_back(r);
-    // visuals: geoms that neither collide nor weigh (MuJoCo sizes are half-lengths; a mesh's vertices
-    // keep their file coordinates, MuJoCo moving the geom frame where it recentres the mesh)
-    for (const TreeVisual& v : t.visuals[uk]) {
-      std::string g = ind + "  <geom";
-      if (!v.name.empty()) g += " name=\"" + xml_escape(t.names[uk] + "." + v.name) + "\"";
+  // visuals: geoms that neither collide nor weigh (MuJoCo sizes are half-lengths; a mesh's vertices
+  // keep their file coordinates, MuJoCo moving the geom frame where it recentres the mesh)
+  auto geoms_xml = [&](const std::vector<TreeVisual>& visuals, const std::string& owner, const std::string& ind) {
+    std::string g;
+    for (const TreeVisual& v : visuals) {
+      g += ind + "<geom";
+      if (!v.name.empty()) g += " name=\"" + xml_escape(owner + "." + v.name) + "\"";
       if (!v.mesh.empty()) {
         g += " type=\"mesh\" mesh=\"" + xml_escape(mesh_asset(v)) + "\"";
       } else {
@@ -129,12 +112,75 @@ MjcfResult export_mjcf(const json& model, const std::string& doc_file, bool part
       }
       g += " pos=\"" + vec(v.position) + "\" quat=\"" + quat(Quaterniond(v.R).normalized()) + "\"";
       g += " rgba=\"" + vec(v.colour) + " 1\" contype=\"0\" conaffinity=\"0\" group=\"1\" mass=\"0\"/>\n";
-      bodies_xml += g;
     }
+    return g;
+  };
+  // a body's frame relative to its parent's (the world's where there is none)
+  auto relative = [](const Pose& child, const std::optional<Pose>& parent) {
+    Pose r = child;
+    if (parent) {
+      r.r = parent->A().transpose() * (child.r - parent->r);
+      r.q = parent->q.conjugate() * child.q;
+    }
+    r.q.normalize();
+    return r;
+  };
+  auto joint_xml = [&](const TreeJoint& j, const Pose& frame, const std::string& ind) {
+    std::string x = ind + "<joint name=\"" + xml_escape(j.name) + "\" type=\"" + j.type + "\" pos=\"" + vec(frame.A().transpose() * (j.anchor - frame.r)) + "\"";
+    if (j.type == "hinge") x += " axis=\"" + vec(frame.A().transpose() * j.axis) + "\"";
+    return x + "/>\n";
+  };
+  std::function<void(int, int)> write_body = [&](int k, int depth) {
+    const size_t uk = static_cast<size_t>(k);
+    const int p = t.parent[uk];
+    std::optional<Pose> outer;
+    if (p >= 0) outer = t.poses[static_cast<size_t>(p)];
+    std::vector<TreeJoint> js = t.joints_of(k);
+    const Edge* edge = t.free_body[uk] || t.parent_edge[uk] < 0 ? nullptr : &t.edges[static_cast<size_t>(t.parent_edge[uk])];
+    // a joint of two hinges with visuals of its own: the frame between its hinges (the joint's
+    // visual frame, io/joint_frame.h) becomes a body, holding the first hinge and the joint's
+    // visuals, of 1e-9 times the lightest body's mass and inertia (MuJoCo refuses a moving body
+    // without mass; docs/interop.md)
+    std::string close;
+    if (edge && !edge->visuals.empty()) {
+      const std::optional<Pose> link = js.size() == 2 && js[0].type == "hinge" && js[1].type == "hinge" ? t.joint_frame(*edge) : std::nullopt;
+      if (link) {
+        const std::string ind(static_cast<size_t>(2 * depth + 4), ' ');
+        std::string name = edge->name + "_link";
+        for (int n = 2; std::find(t.names.begin(), t.names.end(), name) != t.names.end(); ++n) name = edge->name + "_link_" + std::to_string(n);
+        const Pose rel = relative(*link, outer);
+        bodies_xml += ind + "<body name=\"" + xml_escape(name) + "\" pos=\"" + vec(rel.r) + "\" quat=\"" + quat(rel.q) + "\">\n";
+        bodies_xml += ind + "  <inertial pos=\"0 0 0\" mass=\"" + num(link_mass) + "\" diaginertia=\"" + vec(Vector3d::Constant(link_inertia)) + "\"/>\n";
+        bodies_xml += joint_xml(js[0], *link, ind + "  ");
+        bodies_xml += geoms_xml(edge->visuals, edge->name, ind + "  ");
+        close = ind + "</body>\n";
+        js.erase(js.begin());
+        outer = link;
+        ++depth;
+      } else {
+        out.notes.push_back("joints/" + edge->name + ": its visuals move with the joint's own frame, which is no body of the MJCF tree: left out");
+      }
+    }
+    const std::string ind(static_cast<size_t>(2 * depth + 4), ' ');
+    const Pose rel = relative(t.poses[uk], outer);
+    bodies_xml += ind + "<body name=\"" + xml_escape(t.names[uk]) + "\" pos=\"" + vec(rel.r) + "\" quat=\"" + quat(rel.q) + "\">\n";
+    bodies_xml += ind + "  <inertial pos=\"0 0 0\" mass=\"" + num(t.mass[uk]) + "\" diaginertia=\"" + vec(t.inertia[uk]) + "\"/>\n";
+    const Matrix3d Ak = t.poses[uk].A();
+    if (t.free_body[uk]) {
+      bodies_xml += ind + "  <freejoint name=\"" + xml_escape(t.names[uk]) + "_free\"/>\n";
+      const Vector3d wl = Ak.transpose() * t.omega[uk];
+      for (double x : {t.vel[uk].x(), t.vel[uk].y(), t.vel[uk].z(), wl.x(), wl.y(), wl.z()}) qvel.push_back(x);
+    }
+    for (const TreeJoint& j : js) bodies_xml += joint_xml(j, t.poses[uk], ind + "  ");
+    for (double r : t.rates_of(k)) qvel.push_back(r);
+    bodies_xml += geoms_xml(t.visuals[uk], t.names[uk], ind + "  ");
     for (int c : children[uk]) write_body(c, depth + 1);
-    bodies_xml += ind + "</body>\n";
+    bodies_xml += ind + "</body>\n" + close;
   };
   for (int c : children[nb]) write_body(c, 0);
+  for (size_t e : t.loops)
+    if (!t.edges[e].visuals.empty())
+      out.notes.push_back("joints/" + t.edges[e].name + ": its visuals move with the frame of a joint closing a loop, which is no body of the MJCF tree: left out");
 
   std::string x;
   x += "<!-- written by talus export mjcf from " + xml_escape(doc_file) + " (docs/interop.md) -->\n";
@@ -275,31 +321,8 @@ ImportResult import_mjcf(const fs::path& file, bool partial, const std::string& 
     if (collide) res.unmapped.push_back(file.string() + ":" + line_of("option", "") + ": contacts between geoms have no talus equivalent (disable them with <flag contact=\"disable\"/>)");
   }
 
-  // bodies: every body but the world; a body with no mass must be a frame of joints only
-  json bodies = json::array(), joints = json::array();
-  std::vector<bool> massless(static_cast<size_t>(m->nbody), false);
-  for (int b = 1; b < m->nbody; ++b) {
-    const std::string name = name_of(mjOBJ_BODY, b).empty() ? "body" + std::to_string(b) : name_of(mjOBJ_BODY, b);
-    if (m->body_mass[b] <= 0.0) {
-      massless[static_cast<size_t>(b)] = true;
-      res.unmapped.push_back(file.string() + ":" + line_of("body", name) + ": <body name=\"" + name + "\">: a body without mass has no talus equivalent");
-      continue;
-    }
-    double q[4];
-    mju_mat2Quat(q, d->ximat + 9 * b);
-    json body = {{"name", name},
-                 {"mass_kg", m->body_mass[b]},
-                 {"inertia_kg_m2", vec_json(m->body_inertia + 3 * b)},
-                 {"position_m", vec_json(d->xipos + 3 * b)},
-                 {"euler_parameters", json::array({q[0], q[1], q[2], q[3]})}};
-    // angular velocity and the velocity of the centre of mass, global: mjOBJ_BODY is the inertial
-    // frame (xipos), so the linear part is the centre of mass's
-    double v6[6];
-    mj_objectVelocity(m, d, mjOBJ_BODY, b, v6, 0);
-    const Vector3d w(v6[0], v6[1], v6[2]), lin(v6[3], v6[4], v6[5]);
-    if (w.norm() > 0.0) body["angular_velocity_rad_s"] = json::array({w.x(), w.y(), w.z()});
-    if (lin.norm() > 0.0) body["velocity_m_s"] = json::array({lin.x(), lin.y(), lin.z()});
-    // its geoms as visuals, at their global pose now (the initial state)
+  // a body's geoms as visuals, at their global pose now (the initial state)
+  auto geoms_of = [&](int b, const std::string& name) {
     json visuals = json::array();
     for (int g = 0; g < m->ngeom; ++g) {
       if (m->geom_bodyid[g] != b) continue;
@@ -345,6 +368,51 @@ ImportResult import_mjcf(const fs::path& file, bool partial, const std::string& 
       v["frame"] = "global";
       visuals.push_back(v);
     }
+    return visuals;
+  };
+  // bodies: every body but the world; a body with no mass must be a frame of joints only
+  json bodies = json::array(), joints = json::array();
+  std::vector<bool> massless(static_cast<size_t>(m->nbody), false);
+  // the frame between the two hinges of a universal joint as talus export mjcf writes it where the
+  // joint has visuals: a body of at most 1e-6 times its only child's mass holding one hinge, the
+  // child holding one hinge (docs/interop.md); link_of[child] is that body, its geoms the joint's
+  // visuals, and its mass is left out (the link of a universal joint has none)
+  std::vector<int> link_of(static_cast<size_t>(m->nbody), -1);
+  std::vector<bool> is_link(static_cast<size_t>(m->nbody), false);
+  for (int b = 1; b < m->nbody; ++b) {
+    if (m->body_jntnum[b] != 1 || m->jnt_type[m->body_jntadr[b]] != mjJNT_HINGE) continue;
+    int only = -1, count = 0;
+    for (int c = 1; c < m->nbody; ++c)
+      if (m->body_parentid[c] == b && c != b) { only = c; ++count; }
+    if (count == 1 && m->body_mass[only] > 0.0 && m->body_mass[b] <= 1e-6 * m->body_mass[only] && m->body_jntnum[only] == 1 &&
+        m->jnt_type[m->body_jntadr[only]] == mjJNT_HINGE) {
+      link_of[static_cast<size_t>(only)] = b;
+      is_link[static_cast<size_t>(b)] = true;
+    }
+  }
+  for (int b = 1; b < m->nbody; ++b) {
+    const std::string name = name_of(mjOBJ_BODY, b).empty() ? "body" + std::to_string(b) : name_of(mjOBJ_BODY, b);
+    if (is_link[static_cast<size_t>(b)]) continue;
+    if (m->body_mass[b] <= 0.0) {
+      massless[static_cast<size_t>(b)] = true;
+      res.unmapped.push_back(file.string() + ":" + line_of("body", name) + ": <body name=\"" + name + "\">: a body without mass has no talus equivalent");
+      continue;
+    }
+    double q[4];
+    mju_mat2Quat(q, d->ximat + 9 * b);
+    json body = {{"name", name},
+                 {"mass_kg", m->body_mass[b]},
+                 {"inertia_kg_m2", vec_json(m->body_inertia + 3 * b)},
+                 {"position_m", vec_json(d->xipos + 3 * b)},
+                 {"euler_parameters", json::array({q[0], q[1], q[2], q[3]})}};
+    // angular velocity and the velocity of the centre of mass, global: mjOBJ_BODY is the inertial
+    // frame (xipos), so the linear part is the centre of mass's
+    double v6[6];
+    mj_objectVelocity(m, d, mjOBJ_BODY, b, v6, 0);
+    const Vector3d w(v6[0], v6[1], v6[2]), lin(v6[3], v6[4], v6[5]);
+    if (w.norm() > 0.0) body["angular_velocity_rad_s"] = json::array({w.x(), w.y(), w.z()});
+    if (lin.norm() > 0.0) body["velocity_m_s"] = json::array({lin.x(), lin.y(), lin.z()});
+    const json visuals = geoms_of(b, name);
     if (!visuals.empty()) body["visuals"] = visuals;
     bodies.push_back(body);
   }
@@ -355,9 +423,13 @@ ImportResult import_mjcf(const fs::path& file, bool partial, const std::string& 
   auto body_name = [&](int b) { return name_of(mjOBJ_BODY, b).empty() ? "body" + std::to_string(b) : name_of(mjOBJ_BODY, b); };
   // joints of each body, relative to its parent
   for (int b = 1; b < m->nbody; ++b) {
-    if (massless[static_cast<size_t>(b)]) continue;
-    const int p = m->body_parentid[b];
-    const int n = m->body_jntnum[b], adr = m->body_jntadr[b];
+    if (massless[static_cast<size_t>(b)] || is_link[static_cast<size_t>(b)]) continue;
+    const int link = link_of[static_cast<size_t>(b)];
+    const int p = m->body_parentid[link >= 0 ? link : b];
+    // the joint's hinges: its own, after its link's where it has one
+    const int n = m->body_jntnum[b] + (link >= 0 ? 1 : 0);
+    const int adr = link >= 0 ? m->body_jntadr[link] : m->body_jntadr[b];
+    const int adr2 = link >= 0 ? m->body_jntadr[b] : adr + 1;
     const std::string child = body_name(b);
     auto anchor = [&](int j) { return json::array({d->xanchor[3 * j], d->xanchor[3 * j + 1], d->xanchor[3 * j + 2]}); };
     auto axis = [&](int j) { return json::array({d->xaxis[3 * j], d->xaxis[3 * j + 1], d->xaxis[3 * j + 2]}); };
@@ -391,16 +463,20 @@ ImportResult import_mjcf(const fs::path& file, bool partial, const std::string& 
                         {"point_m", anchor(adr)}, {"axis", axis(adr)}});
     } else if (n == 1 && t0 == mjJNT_BALL) {
       joints.push_back({{"name", jname(adr, child + "_ball")}, {"type", "spherical"}, {"body_i", child}, {"body_j", parent}, {"point_m", anchor(adr)}});
-    } else if (n == 2 && t0 == mjJNT_HINGE && m->jnt_type[adr + 1] == mjJNT_HINGE) {
+    } else if (n == 2 && t0 == mjJNT_HINGE && m->jnt_type[adr2] == mjJNT_HINGE) {
       // two hinges: a universal joint (one point) or the modified one (two points, the link between)
       const Vector3d A1(d->xanchor[3 * adr], d->xanchor[3 * adr + 1], d->xanchor[3 * adr + 2]);
-      const Vector3d A2(d->xanchor[3 * adr + 3], d->xanchor[3 * adr + 4], d->xanchor[3 * adr + 5]);
+      const Vector3d A2(d->xanchor[3 * adr2], d->xanchor[3 * adr2 + 1], d->xanchor[3 * adr2 + 2]);
       std::string name = jname(adr, child + "_universal");
       for (const char* suffix : {"_j", "_1"})
         if (name.size() > 2 && name.compare(name.size() - 2, 2, suffix) == 0) name.resize(name.size() - 2);
       const double l = (A2 - A1).norm();
       json j = {{"name", name}, {"body_i", child}, {"body_j", parent}, {"point_j_m", anchor(adr)},
-                {"axis_j", axis(adr)}, {"axis_i", axis(adr + 1)}};
+                {"axis_j", axis(adr)}, {"axis_i", axis(adr2)}};
+      if (link >= 0) {
+        const json visuals = geoms_of(link, body_name(link));
+        if (!visuals.empty()) j["visuals"] = visuals;
+      }
       if (l > 1e-12) {
         const Vector3d dir = (A2 - A1) / l;
         j["type"] = "modified_universal";

@@ -1,6 +1,7 @@
 // OpenSim 4 export (see osim.h and docs/interop.md).
 #include "interop/osim.h"
 
+#include <algorithm>
 #include <cctype>
 #include <charconv>
 #include <cmath>
@@ -103,15 +104,15 @@ OsimResult export_osim(const nlohmann::json& model, const std::string& doc_file,
   const std::string I6 = "        ", I8 = "          ", I10 = "            ";
   // a body's visuals: each on its own offset frame of the body, in the body's frame (its centre of
   // mass and principal axes, as talus's)
-  auto geometry_xml = [&](size_t k) {
+  auto geometry_xml = [&](const std::string& body, const std::vector<TreeVisual>& visuals) {
     std::string g;
     const std::string I14 = I10 + "    ", I16 = I14 + "  ";
-    for (size_t n = 0; n < t.visuals[k].size(); ++n) {
-      const TreeVisual& v = t.visuals[k][n];
+    for (size_t n = 0; n < visuals.size(); ++n) {
+      const TreeVisual& v = visuals[n];
       std::string label = v.name;  // a component name: letters, digits and '_'
       for (char& ch : label)
         if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
-      const std::string frame = t.names[k] + "_visual" + std::to_string(n + 1) + (label.empty() ? "" : "_" + label);
+      const std::string frame = body + "_visual" + std::to_string(n + 1) + (label.empty() ? "" : "_" + label);
       auto appearance = [&] { return I16 + "<Appearance><color>" + vec(v.colour) + "</color></Appearance>\n"; };
       auto piece = [&](const std::string& type, const std::string& name, const std::string& keys) {
         return I14 + "<" + type + " name=\"" + xml_escape(name) + "\">\n" + I16 + "<socket_frame>..</socket_frame>\n" + keys + appearance() + I14 + "</" + type + ">\n";
@@ -133,7 +134,7 @@ OsimResult export_osim(const nlohmann::json& model, const std::string& doc_file,
         pieces = piece("Cylinder", frame + "_cylinder", I16 + "<radius>" + num(v.size.x()) + "</radius>\n" + I16 + "<half_height>" +
                                                             num(0.5 * v.size.z()) + "</half_height>\n");
       }
-      const std::string parent = "/bodyset/" + t.names[k];
+      const std::string parent = "/bodyset/" + body;
       g += frame_xml(Frame{frame, parent, v.position, R}, I10, pieces);
       if (v.shape == "capsule") {
         // OpenSim 4 has no capsule: its caps are two spheres at the cylinder's ends
@@ -152,7 +153,7 @@ OsimResult export_osim(const nlohmann::json& model, const std::string& doc_file,
     if (!geometry.empty()) bodies += I8 + "<components>\n" + geometry + I8 + "</components>\n";
     bodies += I6 + "</Body>\n";
   };
-  for (size_t k = 0; k < nb; ++k) body_xml(t.names[k], t.mass[k], t.inertia[k], geometry_xml(k));
+  for (size_t k = 0; k < nb; ++k) body_xml(t.names[k], t.mass[k], t.inertia[k], geometry_xml(t.names[k], t.visuals[k]));
 
   auto path_of = [&](int b) { return b < 0 ? std::string("/ground") : "/bodyset/" + t.names[static_cast<size_t>(b)]; };
   auto pose_of = [&](int b) { return b < 0 ? Pose() : t.poses[static_cast<size_t>(b)]; };
@@ -191,6 +192,7 @@ OsimResult export_osim(const nlohmann::json& model, const std::string& doc_file,
     joint_xml("CustomJoint", name, fp, fc, coords, tr);
   };
 
+  std::vector<std::string> carried;  // joints whose visuals are on a link body
   const auto children = t.children();
   std::function<void(int)> visit = [&](int k) {
     const size_t uk = static_cast<size_t>(k);
@@ -231,12 +233,22 @@ OsimResult export_osim(const nlohmann::json& model, const std::string& doc_file,
                 {{js[0].name + "_x"}, {js[0].name + "_y"}, {js[0].name + "_z"}});
     } else if (js.size() == 2 && (js[1].anchor - js[0].anchor).norm() > 1e-12) {
       // the modified universal joint: a link body of negligible mass between its two hinges
-      const std::string link = t.edges[static_cast<size_t>(t.parent_edge[uk])].name + "_link";
-      body_xml(link, link_mass, Vector3d::Constant(link_inertia), "");
-      out.notes.push_back("bodies/" + link + ": the massless link as a body of " + num(link_mass) + " kg (an approximation)");
+      const Edge& edge = t.edges[static_cast<size_t>(t.parent_edge[uk])];
+      const std::string link = edge.name + "_link";
       // the link's frame: at the first hinge's point with the parent's axes (its body is listed
-      // after the model's bodies, so its path is /bodyset/<link>)
+      // after the model's bodies, so its path is /bodyset/<link>); the joint's visuals, from its
+      // visual frame (io/joint_frame.h) into the link's
       const Matrix3d Ap = pose_of(p).A();
+      std::vector<TreeVisual> link_visuals;
+      if (const std::optional<Pose> F = t.joint_frame(edge))
+        for (TreeVisual v : edge.visuals) {
+          v.position = Ap.transpose() * (F->r + F->A() * v.position - js[0].anchor);
+          v.R = Ap.transpose() * F->A() * v.R;
+          link_visuals.push_back(v);
+        }
+      body_xml(link, link_mass, Vector3d::Constant(link_inertia), geometry_xml(link, link_visuals));
+      if (!link_visuals.empty()) carried.push_back(edge.name);
+      out.notes.push_back("bodies/" + link + ": the massless link as a body of " + num(link_mass) + " kg (an approximation)");
       const Frame fp1 = frame_at(js[0].name + "_parent_offset", p, js[0].anchor, Ap);
       const Frame fc1{js[0].name + "_link_offset", "/bodyset/" + link, Vector3d::Zero(), Matrix3d::Identity()};
       std::string tr1 = I8 + "<SpatialTransform>\n";
@@ -269,6 +281,9 @@ OsimResult export_osim(const nlohmann::json& model, const std::string& doc_file,
     for (int c : children[uk]) visit(c);
   };
   for (int c : children[nb]) visit(c);
+  for (const Edge& e : t.edges)
+    if (!e.visuals.empty() && std::find(carried.begin(), carried.end(), e.name) == carried.end())
+      out.notes.push_back("joints/" + e.name + ": its visuals move with the joint's own frame, which is no body of the OpenSim model: left out");
 
   std::string x;
   x += "<?xml version=\"1.0\" encoding=\"UTF-8\" ?>\n";

@@ -9,6 +9,7 @@
 #include "core/system.h"
 #include "io/errors.h"
 #include "io/io.h"
+#include "io/joint_frame.h"
 #include "runner/model.h"
 
 namespace talus::interop {
@@ -59,6 +60,26 @@ const Mapping* find_mapping(const std::string& type) {
 
 Vector3d json_vec(const json& v) { return Vector3d(v[0].get<double>(), v[1].get<double>(), v[2].get<double>()); }
 
+// a visual as the model builder resolved it into the frame it moves with (runner/visuals.h)
+TreeVisual tree_visual(const json& v) {
+  TreeVisual tv;
+  tv.name = v.value("name", "");
+  auto v3 = [&](const char* key, const Vector3d& dflt) { return v.contains(key) ? json_vec(v[key]) : dflt; };
+  tv.mesh = v.value("mesh", "");
+  tv.shape = v.value("shape", "");
+  if (tv.shape == "box") tv.size = v3("size_m", Vector3d::Zero());
+  else if (tv.shape == "ellipsoid") tv.size = v3("semi_axes_m", Vector3d::Zero());
+  else if (tv.shape == "sphere") tv.size = Vector3d::Constant(v.value("radius_m", 0.0));
+  else if (!tv.shape.empty()) tv.size = Vector3d(v.value("radius_m", 0.0), v.value("radius_m", 0.0), v.value("length_m", 0.0));
+  tv.scale = v3("scale", Vector3d::Ones());
+  tv.position = v3("position_m", Vector3d::Zero());
+  tv.colour = v3("colour", Vector3d::Constant(0.8));
+  if (v.contains("rotation"))
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) tv.R(r, c) = v["rotation"][static_cast<size_t>(r)][static_cast<size_t>(c)].get<double>();
+  return tv;
+}
+
 }  // namespace
 
 const std::vector<TreeJointMapping>& tree_joint_mappings() {
@@ -79,6 +100,21 @@ Vector3d Tree::point(const Edge& e, const std::string& attachment) const {
 Vector3d Tree::axis(const Edge& e, const std::string& attachment) const {
   const auto& a = e.at.at(attachment);
   return (poses[static_cast<size_t>(a.body)].A() * a.local).normalized();
+}
+
+std::optional<Pose> Tree::joint_frame(const Edge& e) const {
+  std::optional<Vector3d> o, a1, a2;
+  for (const auto& a : e.ordered) {
+    const Pose& p = poses[static_cast<size_t>(a.body)];
+    if (!a.axis && !o) o = p.r + p.A() * a.local;
+    else if (a.axis && !a1) a1 = p.A() * a.local;
+    else if (a.axis && !a2) a2 = p.A() * a.local;
+  }
+  if (!o || !a1 || !a2) return std::nullopt;
+  Pose f;
+  f.r = *o;
+  f.q = Quaterniond(io::joint_frame_axes(*a1, *a2));
+  return f;
 }
 
 std::vector<TreeJoint> Tree::joints_of(int k) const {
@@ -145,31 +181,7 @@ Tree build_tree(const json& model, const std::string& doc_file, const std::strin
   t.visuals.resize(nb);
   const json& rbodies = resolved.value("bodies", json::array());
   for (size_t k = 0; k < nb && k < rbodies.size(); ++k)
-    for (const json& v : rbodies[k].value("visuals", json::array())) {
-      TreeVisual tv;
-      tv.name = v.value("name", "");
-      auto v3 = [&](const char* key, const Vector3d& dflt) {
-        if (!v.contains(key)) return dflt;
-        return Vector3d(v[key][0].get<double>(), v[key][1].get<double>(), v[key][2].get<double>());
-      };
-      tv.mesh = v.value("mesh", "");
-      tv.shape = v.value("shape", "");
-      if (tv.shape == "box") tv.size = v3("size_m", Vector3d::Zero());
-      else if (tv.shape == "ellipsoid") tv.size = v3("semi_axes_m", Vector3d::Zero());
-      else if (tv.shape == "sphere") tv.size = Vector3d::Constant(v.value("radius_m", 0.0));
-      else if (!tv.shape.empty()) tv.size = Vector3d(v.value("radius_m", 0.0), v.value("radius_m", 0.0), v.value("length_m", 0.0));
-      tv.scale = v3("scale", Vector3d::Ones());
-      tv.position = v3("position_m", Vector3d::Zero());
-      tv.colour = v3("colour", Vector3d::Constant(0.8));
-      if (v.contains("rotation"))
-        for (int r = 0; r < 3; ++r)
-          for (int c = 0; c < 3; ++c) tv.R(r, c) = v["rotation"][static_cast<size_t>(r)][static_cast<size_t>(c)].get<double>();
-      t.visuals[k].push_back(tv);
-    }
-  for (const json& j : resolved.value("joints", json::array()))
-    if (j.contains("visuals") && !j["visuals"].empty())
-      t.notes.push_back("joints/" + j.value("name", "") + ": its visuals move with the joint's own frame, which is no body of the " + format +
-                        " tree: left out");
+    for (const json& v : rbodies[k].value("visuals", json::array())) t.visuals[k].push_back(tree_visual(v));
 
   // joints: edges of the tree, locks, loops
   const json& rjoints = resolved.value("joints", json::array());
@@ -191,7 +203,13 @@ Tree build_tree(const json& model, const std::string& doc_file, const std::strin
     const auto bs = con.bodies();
     e.i = bs[0];
     e.j = bs.size() > 1 ? bs[1] : -1;
-    for (const auto& a : con.attachments()) e.at[a.name] = a;
+    for (const auto& a : con.attachments()) {
+      e.at[a.name] = a;
+      e.ordered.push_back(a);
+    }
+    for (const json& j : rjoints)
+      if (j.value("name", "") == con.name)
+        for (const json& v : j.value("visuals", json::array())) e.visuals.push_back(tree_visual(v));
     t.edges.push_back(e);
   }
   // breadth-first from the world; bodies it does not reach get a free joint

@@ -5,6 +5,7 @@
 // axes at the initial configuration, in order from the parent. What has no mapping is listed.
 #pragma once
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -49,6 +50,8 @@ struct Edge {
   std::string name, type;
   int i = -1, j = -1;
   std::map<std::string, core::Constraint::Attachment> at;  // attachments by name (Pi, Pj, si, sj)
+  std::vector<core::Constraint::Attachment> ordered;        // the same, in the joint's order
+  std::vector<TreeVisual> visuals;  // the joint's own visuals, in its frame (joint_frame)
 };
 
 struct Tree {
@@ -67,8 +70,7 @@ struct Tree {
   std::vector<size_t> loops;     // edges closing a loop (not in the tree)
   std::vector<std::string> unmapped;  // "joints/<name>: ..." and "forces/<name>: ..."
   std::vector<std::vector<TreeVisual>> visuals;  // per body, in its frame
-  // what is carried over only approximately or not at all without changing the dynamics (a
-  // joint's visuals, which move with a frame that is no body of the tree)
+  // what is carried over only approximately or not at all without changing the dynamics
   std::vector<std::string> notes;
   // the joints of body k's parent edge, in order from its parent (empty: fixed to it)
   std::vector<TreeJoint> joints_of(int k) const;
@@ -77,6 +79,9 @@ struct Tree {
   std::vector<double> rates_of(int k) const;
   Eigen::Vector3d point(const Edge& e, const std::string& attachment) const;
   Eigen::Vector3d axis(const Edge& e, const std::string& attachment) const;
+  // the frame a joint's visuals move with, at the initial configuration (io/joint_frame.h): r its
+  // origin, q its axes; nullopt for a joint without a point and two axes
+  std::optional<Pose> joint_frame(const Edge& e) const;
   std::vector<std::vector<int>> children() const;  // index size(): the world's
 };
 

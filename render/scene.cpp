@@ -6,6 +6,7 @@
 
 #include "io/errors.h"
 #include "io/io.h"
+#include "io/joint_frame.h"
 
 namespace talus::render {
 
@@ -17,16 +18,7 @@ Mat3 euler_to_A(const Vec4& p) {
   return (e0 * e0 - e.dot(e)) * Mat3::Identity() + 2 * e * e.transpose() + 2 * e0 * et;
 }
 
-Mat3 link_frame(const Vec3& sj, const Vec3& si) {
-  const Vec3 a = sj.normalized();
-  Vec3 b = si - si.dot(a) * a;
-  b = b.norm() > 1e-9 ? Vec3(b.normalized()) : Vec3(a.unitOrthogonal());  // parallel axes: any perpendicular
-  Mat3 F;
-  F.col(0) = a;
-  F.col(1) = b;
-  F.col(2) = a.cross(b);
-  return F;
-}
+Mat3 link_frame(const Vec3& sj, const Vec3& si) { return io::joint_frame_axes(sj, si); }
 
 Poses::Poses(io::run_folder::PosesTable table, const Model& model) {
   body_col_ = std::move(table.body_col);

@@ -8,6 +8,7 @@
 #include "core/assembly.h"
 #include "runner/elements.h"
 #include "runner/visuals.h"
+#include "io/joint_frame.h"
 
 namespace talus::runner {
 
@@ -145,12 +146,7 @@ std::optional<Model> build_model(const io::JsonDoc& doc, const json& model, Erro
           j.error("visuals", "a joint whose attachments include a point and two axes (the frame its visuals move with)", j.get("visuals"));
         } else {
           // (parallel axes are the joint's own error, reported by the solver; any perpendicular then)
-          Eigen::Vector3d b = *a2 - a2->dot(*a1) * *a1;
-          if (b.norm() < 1e-9) b = a1->unitOrthogonal();
-          Eigen::Matrix3d F;
-          F.col(0) = *a1;
-          F.col(1) = b.normalized();
-          F.col(2) = F.col(0).cross(F.col(1));
+          const Eigen::Matrix3d F = io::joint_frame_axes(*a1, *a2);
           json vis = read_visuals(j, "visuals", F, *origin, model_dir);
           if (!vis.empty()) rj["visuals"] = vis;
         }

@@ -224,6 +224,54 @@ std::vector<Vector3d> file_vertices(const std::string& file) {
   return out;
 }
 
+// what moves with a frame: each body's visuals in its frame, each joint's in the frame of its
+// first point, first axis and second axis made perpendicular (docs/LAYOUT.md), computed here from
+// the joint's attachments at the initial state; the MuJoCo body expected to carry them (a joint's:
+// <joint>_link)
+struct Owner {
+  std::string name, mj_body;
+  bool joint = false;
+  Vector3d r;
+  Eigen::Matrix3d A;
+  json visuals;
+};
+std::vector<Owner> visual_owners(const talus::runner::Model& built, const Eigen::VectorXd& q) {
+  std::vector<Owner> owners;
+  const json& bodies = built.resolved["bodies"];
+  std::vector<Vector3d> body_r;
+  std::vector<Eigen::Matrix3d> body_A;
+  for (size_t k = 0; k < bodies.size(); ++k) {
+    const long o = static_cast<long>(k);
+    body_r.push_back(q.segment<3>(7 * o));
+    body_A.push_back(Eigen::Quaterniond(q(7 * o + 3), q(7 * o + 4), q(7 * o + 5), q(7 * o + 6)).normalized().toRotationMatrix());
+    const std::string name = bodies[k]["name"].get<std::string>();
+    owners.push_back({name, name, false, body_r.back(), body_A.back(), bodies[k].value("visuals", json::array())});
+  }
+  for (const json& j : built.resolved["joints"]) {
+    if (!j.contains("visuals")) continue;
+    const talus::core::Constraint* con = nullptr;
+    for (const auto& c : built.system->constraints())
+      if (c->name == j["name"].get<std::string>()) con = c.get();
+    EXPECT_NE(con, nullptr);
+    if (!con) continue;
+    std::vector<Vector3d> points, axes;
+    for (const auto& a : con->attachments()) {
+      const size_t b = static_cast<size_t>(a.body);
+      if (a.axis) axes.push_back(body_A[b] * a.local);
+      else points.push_back(body_r[b] + body_A[b] * a.local);
+    }
+    EXPECT_TRUE(!points.empty() && axes.size() >= 2) << j["name"];
+    if (points.empty() || axes.size() < 2) continue;
+    Eigen::Matrix3d F;
+    F.col(0) = axes[0].normalized();
+    F.col(1) = (axes[1] - axes[1].dot(F.col(0)) * F.col(0)).normalized();
+    F.col(2) = F.col(0).cross(F.col(1));
+    const std::string name = j["name"].get<std::string>();
+    owners.push_back({"joints/" + name, name + "_link", true, points[0], F, j["visuals"]});
+  }
+  return owners;
+}
+
 // every visual of the model becomes a geom that MuJoCo places where talus draws it: its world
 // position and axes at the initial configuration (MuJoCo's forward kinematics of the nested
 // bodies against talus's initial state), its half-sizes, and for a mesh the bounding box of its
@@ -244,20 +292,27 @@ void geoms_match_visuals(const fs::path& model_file) {
   mjData* d = mj_makeData(m);
   mj_forward(m, d);
   int meshes = 0, shapes = 0;
-  const json& bodies = built->resolved["bodies"];
-  for (size_t k = 0; k < bodies.size(); ++k) {
-    const long o = static_cast<long>(k);
-    const Vector3d rb = q.segment<3>(7 * o);
-    const Eigen::Matrix3d Ab = Eigen::Quaterniond(q(7 * o + 3), q(7 * o + 4), q(7 * o + 5), q(7 * o + 6)).normalized().toRotationMatrix();
-    // the body's geoms in their order (MuJoCo orders bodies depth first, talus as the file)
-    const int bid = mj_name2id(m, mjOBJ_BODY, bodies[k]["name"].get<std::string>().c_str());
-    ASSERT_GE(bid, 0) << bodies[k]["name"];
+  const std::vector<Owner> owners = visual_owners(*built, q);
+  int joint_visuals = 0;
+  for (const Owner& ow : owners) joint_visuals += ow.joint ? static_cast<int>(ow.visuals.size()) : 0;
+  for (const Owner& ow : owners) {
+    const Vector3d& rb = ow.r;
+    const Eigen::Matrix3d& Ab = ow.A;
+    // the owner's geoms in their order (MuJoCo orders bodies depth first, talus as the file)
+    const int bid = mj_name2id(m, mjOBJ_BODY, ow.mj_body.c_str());
+    ASSERT_GE(bid, 0) << ow.mj_body;
     std::vector<int> own;
     for (int h = 0; h < m->ngeom; ++h)
       if (m->geom_bodyid[h] == bid) own.push_back(h);
-    ASSERT_EQ(own.size(), bodies[k].value("visuals", json::array()).size()) << bodies[k]["name"];
+    ASSERT_EQ(own.size(), ow.visuals.size()) << ow.mj_body;
+    if (ow.joint) {
+      double lightest = INFINITY;
+      for (int b = 1; b < m->nbody; ++b)
+        if (b != bid) lightest = std::min(lightest, m->body_mass[b]);
+      EXPECT_LE(m->body_mass[bid], 1e-9 * lightest) << ow.mj_body << ": a joint's frame all but weightless";
+    }
     for (size_t n = 0; n < own.size(); ++n) {
-      const json& vis = bodies[k]["visuals"][n];
+      const json& vis = ow.visuals[n];
       const int g = own[n];
       const Vector3d pos(vis["position_m"][0].get<double>(), vis["position_m"][1].get<double>(), vis["position_m"][2].get<double>());
       Eigen::Matrix3d R;
@@ -317,7 +372,8 @@ void geoms_match_visuals(const fs::path& model_file) {
     }
   }
   EXPECT_EQ(meshes + shapes, m->ngeom);
-  std::printf("%s: %d geoms (%d meshes, %d primitives) where talus draws its visuals\n", model_file.filename().c_str(), m->ngeom, meshes, shapes);
+  std::printf("%s: %d geoms (%d meshes, %d primitives; %d of joints) where talus draws its visuals\n", model_file.filename().c_str(), m->ngeom,
+              meshes, shapes, joint_visuals);
   mj_deleteData(d);
   mj_deleteModel(m);
 }
@@ -339,13 +395,11 @@ std::map<std::string, std::vector<WorldVisual>> world_visuals(const fs::path& mo
   if (!built) return out;
   Eigen::VectorXd q, v;
   built->system->initial_coordinates(q, v);
-  const json& bodies = built->resolved["bodies"];
-  for (size_t k = 0; k < bodies.size(); ++k) {
-    const long o = static_cast<long>(k);
-    const Vector3d rb = q.segment<3>(7 * o);
-    const Eigen::Matrix3d Ab = Eigen::Quaterniond(q(7 * o + 3), q(7 * o + 4), q(7 * o + 5), q(7 * o + 6)).normalized().toRotationMatrix();
-    auto& list = out[bodies[k]["name"].get<std::string>()];
-    for (const json& vis : bodies[k].value("visuals", json::array())) {
+  for (const Owner& ow : visual_owners(*built, q)) {
+    const Vector3d& rb = ow.r;
+    const Eigen::Matrix3d& Ab = ow.A;
+    auto& list = out[ow.name];
+    for (const json& vis : ow.visuals) {
       WorldVisual w;
       const Vector3d pos(vis["position_m"][0].get<double>(), vis["position_m"][1].get<double>(), vis["position_m"][2].get<double>());
       Eigen::Matrix3d R;
@@ -391,6 +445,11 @@ TEST(Mjcf, ImportedGeomsAreTheOriginalVisuals) {
     EXPECT_EQ(o.rc, 73) << o.output;
     const auto a = world_visuals(kSource / model), b = world_visuals(dir / "back.json");
     ASSERT_EQ(a.size(), b.size());
+    // the bone model's talus, a visual of its modified joint, comes back as the joint's
+    if (fs::path(model).stem() == "foot_leg") {
+      ASSERT_TRUE(a.count("joints/ankle") && b.count("joints/ankle"));
+      EXPECT_EQ(b.at("joints/ankle").size(), 1u);
+    }
     int meshes = 0, shapes = 0;
     for (const auto& [body, va] : a) {
       ASSERT_TRUE(b.count(body)) << body;

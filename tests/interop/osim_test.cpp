@@ -341,7 +341,60 @@ void geometry_matches_visuals(const fs::path& model_file) {
     }
     EXPECT_EQ(f, frames.size()) << name;
   }
-  std::printf("%s: %d visuals as attached geometry\n", model_file.filename().c_str(), pieces);
+  // a modified joint's visuals (its talus bone) are attached geometry of its link body, where talus
+  // draws them at the initial state: in the frame of the joint's first point, first axis and second
+  // axis made perpendicular (docs/LAYOUT.md), computed here from its attachments
+  Eigen::VectorXd q0, v0;
+  built->system->initial_coordinates(q0, v0);
+  const auto at_zero = poses(*doc, {});
+  int joint_pieces = 0;
+  for (const json& j : built->resolved["joints"]) {
+    if (!j.contains("visuals") || j["type"] != "modified_universal") continue;
+    const std::string link = j["name"].get<std::string>() + "_link";
+    ASSERT_TRUE(bodies.count(link)) << link;
+    ASSERT_TRUE(at_zero.count("/bodyset/" + link));
+    const talus::core::Constraint* con = nullptr;
+    for (const auto& c : built->system->constraints())
+      if (c->name == j["name"].get<std::string>()) con = c.get();
+    ASSERT_NE(con, nullptr);
+    std::vector<Vector3d> points, axes;
+    for (const auto& a : con->attachments()) {
+      const long o = static_cast<long>(a.body);
+      const Matrix3d A = Eigen::Quaterniond(q0(7 * o + 3), q0(7 * o + 4), q0(7 * o + 5), q0(7 * o + 6)).normalized().toRotationMatrix();
+      if (a.axis) axes.push_back(A * a.local);
+      else points.push_back(q0.segment<3>(7 * o) + A * a.local);
+    }
+    ASSERT_TRUE(!points.empty() && axes.size() >= 2);
+    Matrix3d F;
+    F.col(0) = axes[0].normalized();
+    F.col(1) = (axes[1] - axes[1].dot(F.col(0)) * F.col(0)).normalized();
+    F.col(2) = F.col(0).cross(F.col(1));
+    const Node* comps = bodies[link]->child("components");
+    ASSERT_NE(comps, nullptr) << link;
+    std::vector<const Node*> frames;
+    for (const auto& k : comps->kids)
+      if (k->tag == "PhysicalOffsetFrame") frames.push_back(k.get());
+    ASSERT_EQ(frames.size(), j["visuals"].size()) << link;
+    for (size_t n = 0; n < frames.size(); ++n) {
+      const json& v = j["visuals"][n];
+      const Vector3d pos(v["position_m"][0].get<double>(), v["position_m"][1].get<double>(), v["position_m"][2].get<double>());
+      Matrix3d R;
+      for (int a = 0; a < 3; ++a)
+        for (int b = 0; b < 3; ++b) R(a, b) = v["rotation"][static_cast<size_t>(a)][static_cast<size_t>(b)].get<double>();
+      EXPECT_EQ(frames[n]->value("socket_parent"), "/bodyset/" + link);
+      const X g = at_zero.at("/bodyset/" + link) * offset(frames[n]);
+      EXPECT_LT((g.p - (points[0] + F * pos)).norm(), 1e-12) << link;
+      if (v.contains("mesh")) {
+        EXPECT_LT((g.R - F * R).norm(), 1e-12) << link;
+      }
+      ++joint_pieces;
+    }
+  }
+  if (model_file.stem() == "foot_leg") {
+    EXPECT_EQ(joint_pieces, 1) << "the talus bone on the link body";
+  }
+  std::printf("%s: %d visuals as attached geometry, %d of them a joint's on its link body\n", model_file.filename().c_str(), pieces + joint_pieces,
+              joint_pieces);
   fs::remove_all(out_dir);
 }
 }  // namespace
