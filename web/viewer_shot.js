@@ -1,8 +1,10 @@
 // node web/viewer_shot.js URL OUT.png RESULT.json: opens a talus report in headless Chromium
 // (Debian's /usr/bin/chromium or $TALUS_CHROMIUM, driven by playwright-core; WebGL by SwiftShader,
 // no GPU), waits for the viewer that URL's #view=<case anchor> names, screenshots its canvas into
-// OUT.png, then presses play, waits, pauses, and writes RESULT.json: the console errors and warnings,
-// uncaught exceptions, the viewer's time before and after playing, and the plot cursors' state.
+// OUT.png and the first time-axis figure with its cursor into OUT-plot.png, then presses play,
+// waits, pauses, and writes RESULT.json: the console errors and warnings, uncaught exceptions, the
+// viewer's time before and after playing, the plot cursors' state, and where that figure's picture
+// and its screenshot are on the page.
 'use strict';
 const fs = require('fs');
 const { chromium } = require('playwright-core');
@@ -36,6 +38,18 @@ async function main() {
     });
     report.t_before = await page.evaluate((k) => window.talusViewer.viewers[k].t, decodeURIComponent(id));
     report.cursors = await page.evaluate(() => Array.from(document.querySelectorAll('.plot-cursor')).filter((c) => c.style.display === 'block').length);
+    // the first time-axis figure, its cursor at the viewer's time: the picture's box on the page,
+    // its SVG and natural width, and a screenshot from whole pixels at its top left corner
+    report.plot = await page.evaluate(() => {
+      const wrap = document.querySelector('.plot-wrap');
+      if (!wrap) return null;
+      wrap.scrollIntoView();
+      const img = wrap.querySelector('img'), r = img.getBoundingClientRect();
+      const fig = window.talusPlots[wrap.dataset.figure];
+      return { svg: img.getAttribute('src'), left: r.left, top: r.top, width: r.width, height: r.height, natural_width: fig.width,
+               clip: { x: Math.floor(r.left), y: Math.floor(r.top), width: Math.ceil(r.width), height: Math.ceil(r.height) } };
+    });
+    if (report.plot) await page.screenshot({ path: out.replace(/\.png$/, '') + '-plot.png', clip: report.plot.clip });
     // hovering the first time-axis figure in the middle of its first panel shows a tip with values
     report.hover = await page.evaluate(() => {
       const wrap = document.querySelector('.plot-wrap');

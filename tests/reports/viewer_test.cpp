@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <sstream>
+#include <vector>
 #include <unistd.h>
 
 #include "io/io.h"
@@ -102,6 +103,54 @@ TEST(Viewer, ChromiumScreenshotAtHalfSecondMatchesTheOsmesaSilhouette) {
   EXPECT_NE(tip.find("t = "), std::string::npos) << tip;
   EXPECT_NE(tip.find(": "), std::string::npos) << "a series value: " << tip;
   EXPECT_NE(res.at("t_after").get<double>(), 0.5) << "play, then pause, moved the time on (wrapping at the end)";
+
+  // the cursor is drawn where the figure's own time axis puts t = 0.5 s: its orange line (#e07000)
+  // found in the screenshot's pixels, against the x of t = 0.5 interpolated between the first
+  // panel's x tick labels as the SVG file draws them (text-anchor middle, before its y ticks)
+  ASSERT_TRUE(res.contains("plot") && res["plot"].is_object()) << "no time-axis figure";
+  {
+    const json& pl = res["plot"];
+    const std::string svg = talus::io::read_file(d / pl.at("svg").get<std::string>());
+    std::vector<std::pair<double, double>> ticks;  // (value, x) of the first panel's x ticks
+    for (std::size_t at = svg.find("<text class=\"tick-label\""); at != std::string::npos; at = svg.find("<text class=\"tick-label\"", at + 1)) {
+      const std::size_t end = svg.find("</text>", at);
+      const std::string el = svg.substr(at, end - at);
+      if (el.find("text-anchor=\"middle\"") == std::string::npos) {
+        if (!ticks.empty()) break;  // the first panel's x ticks are done
+        continue;
+      }
+      const std::size_t xq = el.find(" x=\"") + 4;
+      ticks.emplace_back(std::stod(el.substr(el.rfind('>') + 1)), std::stod(el.substr(xq, el.find('"', xq) - xq)));
+    }
+    ASSERT_GE(ticks.size(), 2u) << "x ticks of the first panel";
+    const auto& [v0, x0] = ticks.front();
+    const auto& [v1, x1] = ticks.back();
+    ASSERT_LT(v0, 0.5);
+    ASSERT_GT(v1, 0.5);
+    const double k = pl.at("width").get<double>() / pl.at("natural_width").get<double>();
+    const double expected = (x0 + (0.5 - v0) / (v1 - v0) * (x1 - x0)) * k + pl.at("left").get<double>() - pl["clip"].at("x").get<double>();
+    const tr::Image shot_plot = tr::read_png(d / "viewer-plot.png");
+    // columns of the first panel (between its extreme ticks) holding a run of cursor-orange pixels
+    double sum = 0;
+    int n = 0;
+    const int c_lo = static_cast<int>(x0 * k), c_hi = std::min(shot_plot.width - 1, static_cast<int>(x1 * k) + 1);
+    for (int c = std::max(0, c_lo); c <= c_hi; ++c) {
+      int orange = 0;
+      for (int r = 0; r < shot_plot.height; ++r) {
+        const std::uint8_t* px = &shot_plot.rgba[4 * (static_cast<std::size_t>(r) * static_cast<std::size_t>(shot_plot.width) + static_cast<std::size_t>(c))];
+        orange += px[0] > 170 && px[1] > 60 && px[1] < 160 && px[2] < 90 && px[0] > px[1] + 60;
+      }
+      if (orange >= 20) {
+        sum += c + 0.5;
+        ++n;
+      }
+    }
+    ASSERT_GT(n, 0) << "no cursor line in the plot's screenshot";
+    const double found = sum / n;
+    std::printf("plot cursor at t = 0.5 s: drawn at x = %.2f px (%d columns), the figure's time axis puts it at %.2f px\n", found, n, expected);
+    EXPECT_LE(n, 3) << "one thin line";
+    EXPECT_NEAR(found, expected, 1.5);
+  }
 
   const tr::Image img = tr::read_png(shot);
   ASSERT_EQ(img.width, ref.width);
