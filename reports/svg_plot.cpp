@@ -5,6 +5,7 @@
 #include "io/io.h"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -358,9 +359,10 @@ double figure_width(const Figure& fig) { return (kMarginLeft + fig.plot_w + kMar
 
 std::string fixed(double v, int decimals) {
   if (!std::isfinite(v)) return "nan";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", std::clamp(decimals, 0, 17), v);
-  std::string s = buf;
+  // std::to_chars with a precision prints as printf's %.*f does, faster (no locale, no stream)
+  char buf[400];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed, std::clamp(decimals, 0, 17));
+  std::string s(buf, r.ptr);
   bool all_zero = std::all_of(s.begin(), s.end(), [](char c) { return c == '-' || c == '0' || c == '.'; });
   if (all_zero && !s.empty() && s[0] == '-') s.erase(0, 1);
   return s;
@@ -368,9 +370,10 @@ std::string fixed(double v, int decimals) {
 
 std::string general(double v, int sig) {
   if (!std::isfinite(v)) return std::isnan(v) ? "nan" : (v > 0 ? "inf" : "-inf");
+  // as printf's %.*g
   char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*g", std::clamp(sig, 1, 17), v);
-  std::string s = buf;
+  const auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, std::clamp(sig, 1, 17));
+  std::string s(buf, r.ptr);
   if (s == "-0") s = "0";
   return s;
 }
