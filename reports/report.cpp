@@ -6,8 +6,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <map>
 #include <cstdio>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -363,32 +363,45 @@ bool add_viewer(const RunData& run, const CaseData& c, const std::string& anchor
 // series (the points drawn), for the cursor at the viewer's time and the values under the pointer
 bool time_axis(const svg::Panel& p) { return p.xname == "t" || p.xname.rfind("t [", 0) == 0; }  // io/quantities.h names
 
-bool plot_data(const svg::Figure& fig, json& plots) {
+// plots: figure id -> its JSON text. The series' numbers are written as they are formatted (7
+// significant digits, valid JSON numbers): building them as json values and dumping them was most
+// of a single case's report time.
+bool plot_data(const svg::Figure& fig, std::map<std::string, std::string>& plots) {
   bool any = false;
   for (const auto& p : fig.panels) any = any || time_axis(p);
   if (!any) return false;
   auto [w, h] = svg::figure_size(fig);
-  json panels = json::array();
+  // a JSON object's text without its closing brace, for members to follow
+  auto open = [](const json& j) {
+    std::string t = j.dump();
+    t.pop_back();
+    return t;
+  };
+  std::string panels;
   const auto maps = svg::panel_maps(fig);
   for (std::size_t k = 0; k < fig.panels.size(); ++k) {
     const auto& p = fig.panels[k];
     const auto& m = maps[k];
-    json series = json::array();
+    std::string series;
     if (time_axis(p))
       for (const auto& s : p.series) {
         if (s.kind != svg::Kind::Line || !s.counted) continue;
-        json x = json::array(), y = json::array();
+        std::string x, y;
         for (std::size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
           if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i])) continue;
-          x.push_back(std::stod(svg::general(s.x[i], 7)));
-          y.push_back(std::stod(svg::general(s.y[i], 7)));
+          if (!x.empty()) x += ',', y += ',';
+          x += svg::general(s.x[i], 7);
+          y += svg::general(s.y[i], 7);
         }
-        series.push_back({{"label", s.label}, {"color", s.style.color}, {"x", x}, {"y", y}});
+        if (!series.empty()) series += ',';
+        series += open({{"label", s.label}, {"color", s.style.color}}) + ",\"x\":[" + x + "],\"y\":[" + y + "]}";
       }
-    panels.push_back({{"time", time_axis(p)}, {"box", {m.x0, m.y0, m.w, m.h}}, {"x", {m.xlo, m.xhi}}, {"y", {m.ylo, m.yhi}},
-                      {"log_y", m.log_y}, {"ylabel", p.ylabel}, {"series", series}});
+    if (!panels.empty()) panels += ',';
+    panels += open({{"time", time_axis(p)}, {"box", {m.x0, m.y0, m.w, m.h}}, {"x", {m.xlo, m.xhi}}, {"y", {m.ylo, m.yhi}},
+                    {"log_y", m.log_y}, {"ylabel", p.ylabel}}) +
+              ",\"series\":[" + series + "]}";
   }
-  plots[fig.id] = {{"width", w}, {"height", h}, {"panels", panels}};
+  plots[fig.id] = open({{"width", w}, {"height", h}}) + ",\"panels\":[" + panels + "]}";
   return true;
 }
 
@@ -708,7 +721,7 @@ Built build(const RunData& run) {
     c.set("label", "Cases and their cost");
     toc.push_back(c);
   }
-  json plots = json::object();  // the time-axis figures' data for the plot cursor and hover values
+  std::map<std::string, std::string> plots;  // the time-axis figures' data for the plot cursor and hover values
   int number = 3, unnumbered = 0;
   for (const SectionDef& s : sections_of(run, figs)) {
     mu::list items, children;
@@ -776,7 +789,9 @@ Built build(const RunData& run) {
   bool any_pictures = false;
   if (!plots.empty()) {
     root.set("plot_scripts", true);
-    out.files.emplace_back("viewer/plots.js", "talusPlots = " + plots.dump() + ";\n");
+    std::string js = "talusPlots = {";
+    for (const auto& [id, text] : plots) js += (js.size() > 14 ? "," : "") + json(id).dump() + ":" + text;
+    out.files.emplace_back("viewer/plots.js", js + "};\n");
   }
   bool any_viewer = false;
   size_t not_rendered = 0;
