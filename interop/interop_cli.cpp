@@ -83,7 +83,7 @@ void register_cli(CLI::App& app, cli::Context& ctx) {
     const json model = load_source(ex->source, name);
     const MjcfResult r = export_mjcf(model, name, ex->partial, ex->timestep, fs::path(ex->out).parent_path());
     for (const std::string& u : r.unmapped) spdlog::warn("left out: {}", u);
-    for (const std::string& n : r.notes) spdlog::info("left out: {}", n);
+    for (const std::string& n : r.notes) spdlog::info("note: {}", n);  // each says what was left out or approximated
     write_output(ex->out, r.text, ex->force);
     std::printf("export: %s\n", ex->out.c_str());
     ctx.exit_code = kExitOk;

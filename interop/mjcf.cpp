@@ -154,6 +154,8 @@ MjcfResult export_mjcf(const json& model, const std::string& doc_file, bool part
         bodies_xml += joint_xml(js[0], *link, ind + "  ");
         bodies_xml += geoms_xml(edge->visuals, edge->name, ind + "  ");
         close = ind + "</body>\n";
+        out.notes.push_back("bodies/" + name + ": the frame between the hinges of joint " + edge->name + ", holding its visuals, as a body of " +
+                            num(link_mass) + " kg (MuJoCo refuses a moving body without mass)");
         js.erase(js.begin());
         outer = link;
         ++depth;
