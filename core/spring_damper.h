@@ -41,6 +41,7 @@ class SpringDamper final : public ForceElement {
   }
   void outputs(const State& s, double work, double* out) const override;
 
+  const Params& params() const { return p_; }
   // the law as a function of the length and its rate: elastic force, total force, stored energy
   double elastic_force(double L) const;
   double force(double L, double Ld) const;

@@ -127,7 +127,7 @@ MjcfResult export_mjcf(const json& model, const std::string& doc_file, bool part
   };
   auto joint_xml = [&](const TreeJoint& j, const Pose& frame, const std::string& ind) {
     std::string x = ind + "<joint name=\"" + xml_escape(j.name) + "\" type=\"" + j.type + "\" pos=\"" + vec(frame.A().transpose() * (j.anchor - frame.r)) + "\"";
-    if (j.type == "hinge") x += " axis=\"" + vec(frame.A().transpose() * j.axis) + "\"";
+    if (j.type == "hinge" || j.type == "slide") x += " axis=\"" + vec(frame.A().transpose() * j.axis) + "\"";
     return x + "/>\n";
   };
   std::function<void(int, int)> write_body = [&](int k, int depth) {
@@ -176,6 +176,12 @@ MjcfResult export_mjcf(const json& model, const std::string& doc_file, bool part
     for (const TreeJoint& j : js) bodies_xml += joint_xml(j, t.poses[uk], ind + "  ");
     for (double r : t.rates_of(k)) qvel.push_back(r);
     bodies_xml += geoms_xml(t.visuals[uk], t.names[uk], ind + "  ");
+    // the ends of spring-dampers on this body, as sites of their tendons
+    for (const TreeSpring& sp : t.springs)
+      for (int end = 0; end < 2; ++end)
+        if ((end == 0 ? sp.i : sp.j) == k)
+          bodies_xml += ind + "  <site name=\"" + xml_escape(sp.name + (end == 0 ? "_i" : "_j")) + "\" pos=\"" +
+                        vec(end == 0 ? sp.local_i : sp.local_j) + "\" size=\"0.005\" group=\"1\"/>\n";
     for (int c : children[uk]) write_body(c, depth + 1);
     bodies_xml += ind + "</body>\n" + close;
   };
@@ -194,6 +200,16 @@ MjcfResult export_mjcf(const json& model, const std::string& doc_file, bool part
   if (!assets.empty()) x += "  <asset>\n" + assets + "  </asset>\n";
   x += "  <worldbody>\n" + bodies_xml + "  </worldbody>\n";
   if (!equality.empty()) x += "  <equality>\n" + equality + "  </equality>\n";
+  // linear spring-dampers: spatial tendons between their two sites, whose passive force is
+  // -stiffness (length - springlength) - damping (rate of length), as talus's (docs/interop.md)
+  if (!t.springs.empty()) {
+    x += "  <tendon>\n";
+    for (const TreeSpring& sp : t.springs)
+      x += "    <spatial name=\"" + xml_escape(sp.name) + "\" stiffness=\"" + num(sp.stiffness) + "\" damping=\"" + num(sp.damping) +
+           "\" springlength=\"" + num(sp.rest_length) + "\">\n      <site site=\"" + xml_escape(sp.name + "_i") + "\"/>\n      <site site=\"" +
+           xml_escape(sp.name + "_j") + "\"/>\n    </spatial>\n";
+    x += "  </tendon>\n";
+  }
   if (std::any_of(qvel.begin(), qvel.end(), [](double d) { return d != 0.0; })) {
     std::string qv;
     for (double d : qvel) qv += (qv.empty() ? "" : " ") + num(d);
@@ -298,21 +314,27 @@ ImportResult import_mjcf(const fs::path& file, bool partial, const std::string& 
     const char* n = mj_id2name(m, type, id);
     return n ? std::string(n) : std::string();
   };
+  // a tendon talus carries: a spatial one straight between two sites on bodies, without limits,
+  // a linear spring-damper (its passive force -stiffness (length - springlength) - damping rate)
+  auto spring_tendon = [&](int id) {
+    if (id < 0 || id >= m->ntendon || m->tendon_num[id] != 2 || m->tendon_limited[id]) return false;
+    const int a = m->tendon_adr[id];
+    return m->wrap_type[a] == mjWRAP_SITE && m->wrap_type[a + 1] == mjWRAP_SITE && m->site_bodyid[m->wrap_objid[a]] > 0 &&
+           m->site_bodyid[m->wrap_objid[a + 1]] > 0;
+  };
   // what talus cannot carry
+  int tendon_index = 0;  // the compiled tendons are in the order of the file's
   for (const auto& [t, n, l, p] : lines.elements) {
     const std::string where = file.string() + ":" + std::to_string(l) + ": <" + t + (n.empty() ? "" : " name=\"" + n + "\"") + ">";
-    if (p == "tendon") res.unmapped.push_back(where + ": tendons have no talus equivalent");
-    else if (p == "actuator") res.unmapped.push_back(where + ": actuators have no talus equivalent");
-    else if (p == "equality" && t != "connect" && t != "weld") res.unmapped.push_back(where + ": only connect and weld equalities are imported");
-    else if (t == "joint" && p != "default") {
-      // type from the compiled model
-      const int id = n.empty() ? -1 : mj_name2id(m, mjOBJ_JOINT, n.c_str());
-      if (id >= 0 && m->jnt_type[id] == mjJNT_SLIDE) res.unmapped.push_back(where + ": slide joints have no talus equivalent yet");
+    if (p == "tendon") {
+      if (!spring_tendon(tendon_index++))
+        res.unmapped.push_back(where + ": only a spatial tendon straight between two sites on bodies, without limits (a spring-damper), is imported");
+    } else if (p == "actuator") {
+      res.unmapped.push_back(where + ": actuators have no talus equivalent");
+    } else if (p == "equality" && t != "connect" && t != "weld") {
+      res.unmapped.push_back(where + ": only connect and weld equalities are imported");
     }
   }
-  for (int j = 0; j < m->njnt; ++j)
-    if (m->jnt_type[j] == mjJNT_SLIDE && name_of(mjOBJ_JOINT, j).empty())
-      res.unmapped.push_back(file.string() + ": an unnamed slide joint of body \"" + name_of(mjOBJ_BODY, m->jnt_bodyid[j]) + "\"");
   // contacts: any geom pair that can collide while contacts are enabled
   if (!(m->opt.disableflags & mjDSBL_CONTACT)) {
     bool collide = false;
@@ -460,7 +482,10 @@ ImportResult import_mjcf(const fs::path& file, bool partial, const std::string& 
                              "\">: joints to the world other than a free joint are not imported yet");
       continue;
     }
-    if (n == 1 && t0 == mjJNT_HINGE) {
+    if (n == 1 && t0 == mjJNT_SLIDE) {
+      joints.push_back({{"name", jname(adr, child + "_slide")}, {"type", "prismatic"}, {"body_i", child}, {"body_j", parent},
+                        {"point_m", anchor(adr)}, {"axis", axis(adr)}});
+    } else if (n == 1 && t0 == mjJNT_HINGE) {
       joints.push_back({{"name", jname(adr, child + "_hinge")}, {"type", "revolute"}, {"body_i", child}, {"body_j", parent},
                         {"point_m", anchor(adr)}, {"axis", axis(adr)}});
     } else if (n == 1 && t0 == mjJNT_BALL) {
@@ -515,6 +540,17 @@ ImportResult import_mjcf(const fs::path& file, bool partial, const std::string& 
                              "\" to the world is not imported yet");
     }
   }
+  // spring-damper tendons
+  json forces = json::array({{{"name", "gravity"}, {"type", "gravity"}}});
+  for (int k = 0; k < m->ntendon; ++k) {
+    if (!spring_tendon(k)) continue;
+    const int a = m->tendon_adr[k], s1 = m->wrap_objid[a], s2 = m->wrap_objid[a + 1];
+    const std::string name = name_of(mjOBJ_TENDON, k).empty() ? "tendon" + std::to_string(k) : name_of(mjOBJ_TENDON, k);
+    forces.push_back({{"name", name}, {"type", "spring_damper"}, {"body_i", body_name(m->site_bodyid[s1])}, {"body_j", body_name(m->site_bodyid[s2])},
+                      {"point_i_m", vec_json(d->site_xpos + 3 * s1)}, {"point_j_m", vec_json(d->site_xpos + 3 * s2)},
+                      {"rest_length_m", m->tendon_lengthspring[k]}, {"stiffness_N_m", m->tendon_stiffness[k]},
+                      {"damping_N_s_m", m->tendon_damping[k]}});
+  }
   if (!res.unmapped.empty() && !partial) {
     std::string msg = file.string() + ": cannot be imported exactly (use --partial to leave these out):";
     for (const std::string& u : res.unmapped) msg += "\n  " + u;
@@ -531,7 +567,7 @@ ImportResult import_mjcf(const fs::path& file, bool partial, const std::string& 
                {"observe", observe},
                {"bodies", bodies},
                {"joints", joints},
-               {"forces", json::array({{{"name", "gravity"}, {"type", "gravity"}}})}};
+               {"forces", forces}};
   return res;
 }
 

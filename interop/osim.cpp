@@ -84,6 +84,7 @@ OsimResult export_osim(const nlohmann::json& model, const std::string& doc_file,
   OsimResult out;
   out.unmapped = t.unmapped;
   for (const std::string& n : t.notes) out.notes.push_back(n);
+  for (const TreeSpring& sp : t.springs) out.unmapped.push_back("forces/" + sp.name + ": no OpenSim mapping for the force type \"spring_damper\" yet");
   for (size_t e : t.loops)
     out.unmapped.push_back("joints/" + t.edges[e].name + ": a " + t.edges[e].type + " joint closing a loop has no OpenSim mapping yet");
   if (!out.unmapped.empty() && !partial) {
@@ -267,6 +268,18 @@ OsimResult export_osim(const nlohmann::json& model, const std::string& doc_file,
       for (size_t r = 0; r < 3; ++r) tr2 += axis_xml("translation" + std::to_string(r + 1), units[r], "", I10);
       tr2 += I8 + "</SpatialTransform>\n";
       joint_xml("CustomJoint", js[1].name, fp2, fc2, {{js[1].name, 0.0, rates[1], true}}, tr2);
+    } else if (js.size() == 1 && js[0].type == "slide") {
+      // a slide: a custom joint of three constant rotations and a translation along the axis
+      const Matrix3d Ap = pose_of(p).A();
+      const Frame fp = frame_at(js[0].name + "_parent_offset", p, js[0].anchor, Ap);
+      const Frame fc = frame_at(js[0].name + "_child_offset", k, js[0].anchor, Ap);
+      const Vector3d units[3] = {Vector3d::UnitX(), Vector3d::UnitY(), Vector3d::UnitZ()};
+      std::string tr = I8 + "<SpatialTransform>\n";
+      for (size_t r = 0; r < 3; ++r) tr += axis_xml("rotation" + std::to_string(r + 1), units[r], "", I10);
+      const std::vector<Vector3d> ax = complete_axes({Ap.transpose() * js[0].axis});
+      for (size_t r = 0; r < 3; ++r) tr += axis_xml("translation" + std::to_string(r + 1), ax[r], r == 0 ? js[0].name : "", I10);
+      tr += I8 + "</SpatialTransform>\n";
+      joint_xml("CustomJoint", js[0].name, fp, fc, {{js[0].name, 0.0, rates.empty() ? 0.0 : rates[0], false}}, tr);
     } else {
       // hinges through one point: one custom joint, its rotations body-fixed in order
       std::vector<Vector3d> axes;

@@ -6,6 +6,7 @@
 #include <functional>
 #include <optional>
 
+#include "core/spring_damper.h"
 #include "core/system.h"
 #include "io/errors.h"
 #include "io/io.h"
@@ -34,6 +35,8 @@ const std::vector<Mapping>& mappings() {
       {{"constant_angle", "removes the hinge of a revolute joint about the same axis between the same two bodies (a weld)"}, nullptr},
       {{"revolute", "a hinge through P about the axis"},
        [](const Tree& t, const Edge& e, int) { return std::vector<TreeJoint>{{e.name, "hinge", t.point(e, "Pj"), t.axis(e, "si")}}; }},
+      {{"prismatic", "a slide joint through P along the axis"},
+       [](const Tree& t, const Edge& e, int) { return std::vector<TreeJoint>{{e.name, "slide", t.point(e, "Pj"), t.axis(e, "si")}}; }},
       {{"spherical", "a ball joint at P"},
        [](const Tree& t, const Edge& e, int) { return std::vector<TreeJoint>{{e.name, "ball", t.point(e, "Pj"), Vector3d::UnitZ()}}; }},
       {{"universal", "two hinges through P: first the parent's axis, then the child's"},
@@ -129,6 +132,15 @@ std::vector<double> Tree::rates_of(int k) const {
   const size_t uk = static_cast<size_t>(k);
   const std::vector<TreeJoint> js = joints_of(k);
   const Vector3d w_rel = omega[uk] - (parent[uk] >= 0 ? omega[static_cast<size_t>(parent[uk])] : Vector3d::Zero());
+  if (js.size() == 1 && js[0].type == "slide") {
+    // the child's velocity relative to the point of the parent where its centre of mass is
+    Vector3d v_rel = vel[uk];
+    if (parent[uk] >= 0) {
+      const size_t p = static_cast<size_t>(parent[uk]);
+      v_rel -= vel[p] + omega[p].cross(poses[uk].r - poses[p].r);
+    }
+    return {v_rel.dot(js[0].axis)};
+  }
   if (js.size() == 1 && js[0].type == "ball") {
     const Vector3d wl = poses[uk].A().transpose() * w_rel;
     return {wl.x(), wl.y(), wl.z()};
@@ -273,12 +285,24 @@ Tree build_tree(const json& model, const std::string& doc_file, const std::strin
     }
     if (!done) t.unmapped.push_back("joints/" + con.name + ": a constant_angle that locks no revolute joint of the tree has no " + format + " mapping");
   }
-  // forces: gravity is the format's; every other enabled element is unmapped
+  // forces: gravity is the format's; linear spring-dampers are listed for the format to carry;
+  // every other enabled element is unmapped
   bool has_gravity = false;
   for (const json& f : resolved.value("forces", json::array())) {
     if (!f.value("enabled", true)) continue;
     if (f.value("type", "") == "gravity") { has_gravity = true; continue; }
-    t.unmapped.push_back("forces/" + f.value("name", "") + ": no " + format + " mapping for the force type \"" + f.value("type", "") + "\"");
+    const core::SpringDamper* sd = nullptr;
+    for (const auto& fe : sys.forces())
+      if (fe->name == f.value("name", "") && fe->enabled) sd = dynamic_cast<const core::SpringDamper*>(fe.get());
+    if (sd && sd->params().law == core::SpringDamper::Law::kLinear && sd->params().actuator == 0.0) {
+      const auto at = sd->attachments();
+      TreeSpring spring{sd->name, at[0].body, at[1].body, at[0].local, at[1].local, sd->params().rest_length, sd->params().stiffness,
+                        sd->params().damping};
+      t.springs.push_back(spring);
+      continue;
+    }
+    t.unmapped.push_back("forces/" + f.value("name", "") + ": no " + format + " mapping for the force type \"" + f.value("type", "") + "\"" +
+                         (sd ? " (only a linear spring-damper without actuator force)" : ""));
   }
   if (has_gravity && resolved.contains("gravity_m_s2")) t.gravity = json_vec(resolved["gravity_m_s2"]);
   return t;

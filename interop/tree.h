@@ -24,7 +24,7 @@ struct Pose {
   Eigen::Matrix3d A() const { return q.toRotationMatrix(); }
 };
 
-// one joint of the child body: "hinge" (anchor, axis) or "ball" (anchor); global
+// one joint of the child body: "hinge" (anchor, axis), "slide" (anchor, axis) or "ball" (anchor); global
 struct TreeJoint {
   std::string name;  // the coordinate's name: the talus joint's, with "_j"/"_i" for the axis s_j/s_i of a universal joint
   std::string type;
@@ -54,6 +54,15 @@ struct Edge {
   std::vector<TreeVisual> visuals;  // the joint's own visuals, in its frame (joint_frame)
 };
 
+// a linear point-to-point spring-damper without actuator force (core/spring_damper.h): MJCF carries
+// it as a spatial tendon between two sites
+struct TreeSpring {
+  std::string name;
+  int i = -1, j = -1;  // its bodies
+  Eigen::Vector3d local_i = Eigen::Vector3d::Zero(), local_j = Eigen::Vector3d::Zero();  // its ends in their frames
+  double rest_length = 0.0, stiffness = 0.0, damping = 0.0;
+};
+
 struct Tree {
   std::string name, observe;
   Eigen::Vector3d gravity = Eigen::Vector3d::Zero();
@@ -69,13 +78,15 @@ struct Tree {
   std::vector<bool> welded;      // per edge: a revolute locked by a constant_angle (no joint)
   std::vector<size_t> loops;     // edges closing a loop (not in the tree)
   std::vector<std::string> unmapped;  // "joints/<name>: ..." and "forces/<name>: ..."
+  std::vector<TreeSpring> springs;    // linear spring-dampers: each format carries them or lists them as unmapped
   std::vector<std::vector<TreeVisual>> visuals;  // per body, in its frame
   // what is carried over only approximately or not at all without changing the dynamics
   std::vector<std::string> notes;
   // the joints of body k's parent edge, in order from its parent (empty: fixed to it)
   std::vector<TreeJoint> joints_of(int k) const;
   // body k's rates of those joints from the relative angular velocity (least squares over the
-  // hinge axes; a ball: the relative angular velocity in body k's frame)
+  // hinge axes; a ball: the relative angular velocity in body k's frame; a slide: the relative
+  // velocity along its axis)
   std::vector<double> rates_of(int k) const;
   Eigen::Vector3d point(const Edge& e, const std::string& attachment) const;
   Eigen::Vector3d axis(const Edge& e, const std::string& attachment) const;

@@ -68,10 +68,10 @@ fs::path scratch() {
 // talus and MuJoCo on the same model for 1 s: the largest distance between the observed body's
 // centre of mass at the report instants (every 1 ms)
 double mujoco_vs_talus(const std::string& case_id, const std::string& experiment = "experiments/paper.json", int nv = 2,
-                       double dt = 1e-4) {
+                       double dt = 1e-4, double horizon_s = 1.0) {
   const auto ex = talus::runner::load_experiment(kSource / experiment);
   talus::runner::CaseSpec c = paper_case(ex, case_id);
-  c.horizon_s = 1.0;
+  c.horizon_s = horizon_s;
   const auto res = talus::runner::run_case(c, ex.model_doc, true, c.horizon_s);
   EXPECT_TRUE(res.ok) << res.error;
   const std::vector<Vector3d> ref = com_of(res.timeseries_csv);
@@ -101,7 +101,7 @@ double mujoco_vs_talus(const std::string& case_id, const std::string& experiment
     const Vector3d p(d->xipos[3 * foot], d->xipos[3 * foot + 1], d->xipos[3 * foot + 2]);
     worst = std::max(worst, (p - ref[k]).norm());
   }
-  EXPECT_NEAR(d->time, 1.0, 1e-9);
+  EXPECT_NEAR(d->time, horizon_s, 1e-9);
   mj_deleteData(d);
   mj_deleteModel(m);
   return worst;
@@ -131,10 +131,24 @@ TEST(Mjcf, MujocoAgreesWithTalusOnTheDoublePendulum) {
   EXPECT_GT(coarse / fine, 8.0);  // 4^4 = 256 for MuJoCo's own error alone; talus's share is below it
 }
 
+// a slide joint and linear spring-dampers (spatial tendons between two sites): the IFToMM flyball
+// governor (docs/benchmarks.md, A05), a tree whose coupler rods are stiff spring-dampers, for its
+// whole 10 s. MuJoCo's explicit RK4 needs a small step for the dampers (4e4 N·s/m on a 3-kg
+// slider); the slider's height s(t), the benchmark's reference quantity, from two engines
+TEST(Mjcf, MujocoAgreesWithTalusOnTheFlyballGovernor) {
+  const double dev = mujoco_vs_talus("benchmark/reference", "experiments/benchmarks/a05.json", 4, 1e-5, 10.0);
+  std::printf("flyball governor (slide joint, spring-damper tendons): max |slider talus - slider MuJoCo| over 10 s = %.3e m\n", dev);
+  EXPECT_LT(dev, 1e-6);
+}
+
 // export, import, run: the same motion
 TEST(Mjcf, RoundTripRunsWithinANanometre) {
-  const auto ex = talus::runner::load_experiment(kSource / "experiments/paper.json");
-  for (const char* id : {"free-motion/modified", "free-motion/classical"}) {
+  // the bone model's two joints, and the flyball governor's slide joint and spring-dampers
+  const std::pair<const char*, const char*> cases[] = {{"experiments/paper.json", "free-motion/modified"},
+                                                       {"experiments/paper.json", "free-motion/classical"},
+                                                       {"experiments/benchmarks/a05.json", "benchmark/reference"}};
+  for (const auto& [file, id] : cases) {
+    const auto ex = talus::runner::load_experiment(kSource / file);
     talus::runner::CaseSpec c = paper_case(ex, id);
     c.horizon_s = 1.0;
     const auto a = talus::runner::run_case(c, ex.model_doc, true, c.horizon_s);
@@ -200,7 +214,8 @@ TEST(Mjcf, ImportNamesTendonsAndActuatorsWithTheirLines) {
     ADD_FAILURE() << "imported a tendon and an actuator";
   } catch (const talus::ConfigError& e) {
     const std::string w = e.what();
-    EXPECT_NE(w.find("unmappable.xml:11: <spatial name=\"rope\">: tendons"), std::string::npos) << w;
+    // the rope runs to a site of the world, which talus has no body for
+    EXPECT_NE(w.find("unmappable.xml:11: <spatial name=\"rope\">: only a spatial tendon straight between two sites on bodies"), std::string::npos) << w;
     EXPECT_NE(w.find("unmappable.xml:14: <motor name=\"m\">: actuators"), std::string::npos) << w;
   }
   // with --partial, the rest comes over: a hinge to the world is not imported yet either, so

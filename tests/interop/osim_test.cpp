@@ -403,3 +403,57 @@ TEST(Osim, VisualsAreAttachedGeometryWhereTalusDrawsThem) {
   geometry_matches_visuals(fs::path(TALUS_TEST_SOURCE_DIR) / "experiments/models/foot_leg.json");
   geometry_matches_visuals(fs::path(TALUS_TEST_SOURCE_DIR) / "experiments/examples/models/crane.json");
 }
+
+// a prismatic joint: a custom joint whose one coordinate translates along the axis (the flyball
+// governor's slider on its shaft, docs/benchmarks.md A05); its spring-dampers have no OpenSim
+// mapping yet, so they are named and the export stops unless partial. At zero coordinates every
+// body is where talus puts it; at other values of the four coordinates the file's bodies satisfy
+// talus's joint equations, and the slider has moved along the shaft by its coordinate's value
+TEST(Osim, APrismaticJointIsACustomJointTranslatingAlongItsAxis) {
+  const auto ex = talus::runner::load_experiment(fs::path(TALUS_TEST_SOURCE_DIR) / "experiments/benchmarks/a05.json");
+  const talus::runner::CaseSpec& c = *ex.all_cases().front();
+  try {
+    talus::interop::export_osim(c.model, ex.model_doc.file(), false);
+    ADD_FAILURE() << "exported spring-dampers OpenSim cannot carry";
+  } catch (const talus::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("forces/spring1: no OpenSim mapping"), std::string::npos) << e.what();
+  }
+  const auto r = talus::interop::export_osim(c.model, ex.model_doc.file(), true);
+  EXPECT_EQ(r.unmapped.size(), 2u);
+  const auto doc = parse(r.text);
+  const Node* model = doc->child("OpenSimDocument")->child("Model");
+  std::map<std::string, const Node*> coords;
+  for (const Node* k : model->all("Coordinate")) coords[k->attrs.at("name")] = k;
+  ASSERT_TRUE(coords.count("slide"));
+  EXPECT_EQ(coords["slide"]->value("motion_type"), "translational");
+  talus::runner::Errors errors;
+  const auto built = talus::runner::build_model(ex.model_doc, c.model, errors);
+  ASSERT_TRUE(built && errors.empty());
+  const talus::core::System& sys = *built->system;
+  Eigen::VectorXd q, v;
+  sys.initial_coordinates(q, v);
+  const auto at_zero = poses(*model, {});
+  for (int k = 0; k < sys.nb(); ++k) {
+    const std::string path = "/bodyset/" + sys.bodies()[static_cast<size_t>(k)].name;
+    ASSERT_TRUE(at_zero.count(path)) << path;
+    EXPECT_LT((at_zero.at(path).p - q.segment<3>(7 * k)).norm(), 1e-12) << path;
+  }
+  for (const double s : {0.1, -0.2}) {
+    auto moved = poses(*model, {{"spin", 0.4}, {"hinge1", 0.2}, {"hinge2", -0.3}, {"slide", s}});
+    Eigen::VectorXd qm = q, vm = Eigen::VectorXd::Zero(v.size());
+    for (int k = 0; k < sys.nb(); ++k) {
+      const X& x = moved["/bodyset/" + sys.bodies()[static_cast<size_t>(k)].name];
+      const Eigen::Quaterniond e(x.R);
+      qm.segment<3>(7 * k) = x.p;
+      qm.segment<4>(7 * k + 3) = Eigen::Vector4d(e.w(), e.x(), e.y(), e.z());
+    }
+    talus::core::State st;
+    talus::core::make_state(sys.nb(), qm.data(), vm.data(), 0.0, st);
+    Eigen::VectorXd phi, gamma;
+    Eigen::MatrixXd D;
+    sys.assemble(st, phi, D, gamma);
+    EXPECT_LT(phi.norm(), 1e-12) << "slide " << s;
+    // the shaft stands along z: the slider's height changes by the coordinate
+    EXPECT_NEAR(moved["/bodyset/slider"].p.z() - at_zero.at("/bodyset/slider").p.z(), s, 1e-12);
+  }
+}
