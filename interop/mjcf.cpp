@@ -63,17 +63,31 @@ MjcfResult export_mjcf(const json& model, const std::string& doc_file, bool part
     assets += "/>\n";
     return name;
   };
-  // loop-closing joints: spherical ones become <connect> equalities
+  // loop-closing joints: a spherical one becomes a <connect> equality at its point, a revolute two
+  // <connect>s at two points of its axis (P and P + h s, h a tenth of the model's largest body
+  // distance from the first body), as soft as MuJoCo lets them be at the time step: solref's time
+  // constant twice the step (docs/interop.md)
   std::string equality;
+  double extent = 0.0;
+  for (const Pose& p : t.poses) extent = std::max(extent, (p.r - t.poses.front().r).norm());
+  const double h_axis = extent > 0.0 ? 0.1 * extent : 0.1;
+  auto connect = [&](const std::string& name, const Edge& ed, const Vector3d& P) {
+    const size_t b1 = static_cast<size_t>(ed.i);
+    const Vector3d local = t.poses[b1].A().transpose() * (P - t.poses[b1].r);
+    equality += "    <connect name=\"" + xml_escape(name) + "\" body1=\"" + xml_escape(t.names[b1]) + "\" body2=\"" +
+                xml_escape(t.names[static_cast<size_t>(ed.j)]) + "\" anchor=\"" + vec(local) + "\" solref=\"" + num(2 * timestep_s) + " 1\"/>\n";
+  };
   for (size_t e : t.loops) {
     const Edge& ed = t.edges[e];
-    if (ed.type == "spherical") {
-      const size_t b1 = static_cast<size_t>(ed.i);
-      const Vector3d local = t.poses[b1].A().transpose() * (t.point(ed, "Pi") - t.poses[b1].r);
-      equality += "    <connect name=\"" + xml_escape(ed.name) + "\" body1=\"" + xml_escape(t.names[b1]) + "\" body2=\"" +
-                  xml_escape(t.names[static_cast<size_t>(ed.j)]) + "\" anchor=\"" + vec(local) + "\"/>\n";
+    if (ed.j < 0) {
+      out.unmapped.push_back("joints/" + ed.name + ": a joint to the world closing a loop has no MJCF mapping");
+    } else if (ed.type == "spherical") {
+      connect(ed.name, ed, t.point(ed, "Pi"));
+    } else if (ed.type == "revolute") {
+      connect(ed.name, ed, t.point(ed, "Pi"));
+      connect(ed.name + "_axis", ed, t.point(ed, "Pi") + h_axis * t.axis(ed, "si"));
     } else {
-      out.unmapped.push_back("joints/" + ed.name + ": a " + ed.type + " joint closing a loop has no MJCF mapping (only spherical ones, as <connect>)");
+      out.unmapped.push_back("joints/" + ed.name + ": a " + ed.type + " joint closing a loop has no MJCF mapping (only spherical and revolute ones, as <connect>s)");
     }
   }
   if (!out.unmapped.empty() && !partial) {

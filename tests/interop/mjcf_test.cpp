@@ -12,6 +12,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -139,6 +140,111 @@ TEST(Mjcf, MujocoAgreesWithTalusOnTheFlyballGovernor) {
   const double dev = mujoco_vs_talus("benchmark/reference", "experiments/benchmarks/a05.json", 4, 1e-5, 10.0);
   std::printf("flyball governor (slide joint, spring-damper tendons): max |slider talus - slider MuJoCo| over 10 s = %.3e m\n", dev);
   EXPECT_LT(dev, 1e-6);
+}
+
+// MuJoCo's motion of a benchmark's observed body, as the claims A04-mujoco and A05-mujoco of
+// experiments/benchmarks/a04.json and a05.json state it (docs/benchmarks.md): its centre of mass
+// at t = 2, 4, 6, 8 and 10 s from MuJoCo's RK4 on the exported model. The test recomputes them and
+// requires the experiments' numbers to be these (within 1e-12 m); with TALUS_WRITE_REFERENCE=1 it
+// writes the claims into the experiment files instead.
+std::vector<Vector3d> mujoco_com_at(const std::string& experiment, double dt, const std::vector<double>& times) {
+  const auto ex = talus::runner::load_experiment(kSource / experiment);
+  const talus::runner::CaseSpec& c = *ex.all_cases().front();
+  const auto mj = talus::interop::export_mjcf(c.model, ex.model_doc.file(), false, dt);
+  const fs::path xml = scratch() / (fs::path(experiment).stem().string() + "-reference.xml");
+  std::ofstream(xml) << mj.text;
+  char err[1000] = "";
+  mjModel* m = mj_loadXML(xml.c_str(), nullptr, err, sizeof err);
+  EXPECT_NE(m, nullptr) << err;
+  std::vector<Vector3d> out;
+  if (!m) return out;
+  mjData* d = mj_makeData(m);
+  const int key = mj_name2id(m, mjOBJ_KEY, "initial");
+  if (key >= 0) mj_resetDataKeyframe(m, d, key);
+  const int body = mj_name2id(m, mjOBJ_BODY, c.model.value("observe", "").c_str());
+  EXPECT_GE(body, 0);
+  long step = 0;
+  for (double t : times) {
+    const long target = std::lround(t / dt);
+    for (; step < target; ++step) mj_step(m, d);
+    mj_kinematics(m, d);
+    mj_comPos(m, d);
+    out.emplace_back(d->xipos[3 * body], d->xipos[3 * body + 1], d->xipos[3 * body + 2]);
+  }
+  mj_deleteData(d);
+  mj_deleteModel(m);
+  return out;
+}
+
+TEST(Mjcf, BenchmarkReferencesAreMujocosMotion) {
+  const bool write = std::getenv("TALUS_WRITE_REFERENCE") != nullptr;
+  const std::vector<double> times = {2, 4, 6, 8, 10};
+  struct Ref {
+    const char *file, *id, *what;
+    double dt;
+  };
+  for (const Ref& r : {Ref{"experiments/benchmarks/a04.json", "A04-mujoco", "rod 3's centre of mass", 2e-5},
+                       Ref{"experiments/benchmarks/a05.json", "A05-mujoco", "the slider's centre of mass (its height is s)", 1e-5}}) {
+    const std::vector<Vector3d> ref = mujoco_com_at(r.file, r.dt, times);
+    ASSERT_EQ(ref.size(), times.size());
+    const fs::path path = kSource / r.file;
+    // ordered: the file keeps its keys in their order
+    nlohmann::ordered_json ex = nlohmann::ordered_json::parse(talus::io::read_file(path));
+    const std::string case_id = ex["studies"][0]["id"].get<std::string>() + "/" + ex["studies"][0]["cases"][0]["id"].get<std::string>();
+    nlohmann::ordered_json numbers = nlohmann::ordered_json::object(), errors = nlohmann::ordered_json::array(),
+                           tests = nlohmann::ordered_json::array();
+    const char* cols[3] = {"x", "y", "z"};
+    for (size_t k = 0; k < times.size(); ++k)
+      for (int c = 0; c < 3; ++c) {
+        char name[32];
+        std::snprintf(name, sizeof name, "%s_%gs", cols[c], times[k]);
+        numbers[name] = {{"metric", "value_at"}, {"case", case_id}, {"column", cols[c]}, {"time_s", times[k]}};
+        numbers[std::string(name) + "_mujoco"] = ref[k](c);
+        errors.push_back({{"metric", "abs"}, {"of", {{"metric", "difference"}, {"of", {name, std::string(name) + "_mujoco"}}}}});
+        tests.push_back({{"test", "within"}, {"a", name}, {"b", std::string(name) + "_mujoco"}, {"tolerance", 1e-6}});
+      }
+    numbers["max_error_m"] = {{"metric", "max_of"}, {"of", errors}};
+    char dt[32];
+    std::snprintf(dt, sizeof dt, "%g", r.dt * 1e6);
+    const nlohmann::ordered_json claim = {{"id", r.id},
+                        {"statement", std::string("MuJoCo, a second engine, moves ") + r.what + " as talus does: within 1e-6 m at t = 2, 4, 6, 8 and 10 s " +
+                                          "(the library's reference series is not shipped; docs/benchmarks.md)."},
+                        {"detail", std::string("x, y, z of the observed body against MuJoCo 2.2.2's RK4 at ") + dt +
+                                       " us on talus export mjcf of the model (numbers written by tests/interop/mjcf_test.cpp); max_error_m is the largest difference, m"},
+                        {"numbers", numbers},
+                        {"test", {{"test", "all"}, {"of", tests}}}};
+    nlohmann::ordered_json kept = nlohmann::ordered_json::array();
+    const nlohmann::ordered_json* old = nullptr;
+    for (const auto& c : ex["claims"]) {
+      if (c.value("id", "") == r.id) old = &c;
+      else kept.push_back(c);
+    }
+    if (write) {
+      kept.push_back(claim);
+      ex["claims"] = kept;
+      talus::io::write_file(path, ex.dump(1) + "\n");
+      std::printf("%s: claim %s written\n", r.file, r.id);
+      continue;
+    }
+    ASSERT_NE(old, nullptr) << r.file << " has no claim " << r.id << " (TALUS_WRITE_REFERENCE=1 writes it)";
+    for (auto it = numbers.begin(); it != numbers.end(); ++it)
+      if (it.value().is_number()) {
+        ASSERT_TRUE((*old)["numbers"].contains(it.key())) << r.id << " " << it.key();
+        EXPECT_NEAR((*old)["numbers"][it.key()].get<double>(), it.value().get<double>(), 1e-12) << r.id << " " << it.key();
+      }
+  }
+}
+
+// a closed loop: Bricard's mechanism (docs/benchmarks.md, A04), its revolute joint closing the loop
+// as two <connect> equalities on its axis, which MuJoCo solves softly (a time constant of twice its
+// step): the observed rod's centre of mass over the whole 10 s, from two engines, at two steps
+TEST(Mjcf, MujocoAgreesWithTalusOnBricardsMechanism) {
+  const double coarse = mujoco_vs_talus("benchmark/reference", "experiments/benchmarks/a04.json", 5, 8e-5, 10.0);
+  const double fine = mujoco_vs_talus("benchmark/reference", "experiments/benchmarks/a04.json", 5, 2e-5, 10.0);
+  std::printf("Bricard's mechanism (a loop closed by two connects): max |COM talus - COM MuJoCo| over 10 s = %.3e m (RK4 80 us), %.3e m (20 us)\n",
+              coarse, fine);
+  EXPECT_LT(fine, 1e-6);
+  EXPECT_GT(coarse / fine, 4.0);  // MuJoCo's soft loop closes as its step (and time constant) falls, toward talus's motion
 }
 
 // export, import, run: the same motion
