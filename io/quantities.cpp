@@ -10,9 +10,10 @@ const std::vector<QuantityRule>& quantity_rules() {
   static const std::vector<QuantityRule> rules = {
       {"t", "s", "time [s]", "time"},
       {"time", "s", "time [s]", "time"},  // the time column of OpenSim storage files
-      {"x", "m", "x, anteroposterior [m]", "length"},
-      {"y", "m", "y, mediolateral [m]", "length"},
-      {"z", "m", "z, superoinferior [m]", "length"},
+      // a model's axis_names add what the axes mean ("x, anteroposterior [m]"; reports/figures.cpp)
+      {"x", "m", "x [m]", "length"},
+      {"y", "m", "y [m]", "length"},
+      {"z", "m", "z [m]", "length"},
       {"vx", "m/s", "vx [m/s]", "velocity"},
       {"vy", "m/s", "vy [m/s]", "velocity"},
       {"vz", "m/s", "vz [m/s]", "velocity"},

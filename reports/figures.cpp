@@ -62,6 +62,25 @@ struct Context {
   std::vector<std::string> notes;
 };
 
+// what a model says its global axes and planes are (axis_names, plane_names of model.json; README
+// "Model file"): the first case's of the study (of the run at the experiment's level) that says it
+const json& model_names(const RunData& run, const std::string& study, const char* key) {
+  static const json none = json::object();
+  for (const CaseData& c : run.cases)
+    if ((study.empty() || c.study == study) && c.model.is_object() && c.model.contains(key) && c.model[key].is_object()) return c.model[key];
+  return none;
+}
+
+// an axis of columns, the meaning of x, y or z added where the model names it ("x, anteroposterior [m]")
+Axis named_axis(const Context& cx, const std::vector<std::string>& columns) {
+  Axis a = axis_of(columns);
+  const bool one = !columns.empty() && std::all_of(columns.begin(), columns.end(), [&](const std::string& c) { return c == columns[0]; });
+  const json& names = model_names(cx.run, cx.study, "axis_names");
+  if (one && (columns[0] == "x" || columns[0] == "y" || columns[0] == "z") && names.contains(columns[0]) && names[columns[0]].is_string())
+    a.label = columns[0] + ", " + names[columns[0]].get<std::string>() + " [m]";
+  return a;
+}
+
 // "study/case", "study/*", "case" (inside a study's figures) or a list of these -> cases in run order
 std::vector<std::string> selectors(const json& sel) {
   std::vector<std::string> out;
@@ -190,7 +209,7 @@ Panel plot_panel(Context& cx, const json& p, const std::string& kind) {
     }
   }
   if (xs.empty()) xs.push_back(px), ys.push_back(py);
-  const Axis ax = axis_of(xs), ay = axis_of(ys);
+  const Axis ax = named_axis(cx, xs), ay = named_axis(cx, ys);
   out.xlabel = ax.label;
   out.xname = ax.name;
   out.ylabel = ay.label;
@@ -300,7 +319,7 @@ Panel geometry_panel(Context& cx, const json& p, const CaseData& c, const std::s
   out.title = title;
   const std::vector<std::string> plane = strings(get(p, "plane")).size() == 2 ? strings(get(p, "plane")) : std::vector<std::string>{"x", "z"};
   const int a = axis_index(plane[0]), b = axis_index(plane[1]);
-  const Axis ax = axis_of({plane[0]}), ay = axis_of({plane[1]});
+  const Axis ax = named_axis(cx, {plane[0]}), ay = named_axis(cx, {plane[1]});
   out.xlabel = ax.label;
   out.xname = ax.name;
   out.ylabel = ay.label;
@@ -509,13 +528,21 @@ std::vector<FigureSpec> study_defaults(const RunData& run, const std::string& st
     out.push_back(declared(run, f, study));
   };
   const json all = series_all(study);
+  // the planes by the model's names for them (plane_names), else by their axes
+  const json& planes = model_names(run, study, "plane_names");
+  auto plane = [&](const char* key, const char* axes) {
+    return planes.contains(key) && planes[key].is_string() ? planes[key].get<std::string>() : std::string(axes);
+  };
+  auto in_caption = [&](const char* key, const char* axes) {
+    return planes.contains(key) && planes[key].is_string() ? planes[key].get<std::string>() + " (" + axes + ")" : std::string(axes);
+  };
   make(study + "-com", "Centre of mass of the observed body",
-       "Trajectory of the observed body's centre of mass in the (a) sagittal (x-z), (b) transverse (x-y) and (c) frontal "
-       "(y-z) planes, every case of the study overlaid; the green marker is the initial position.",
+       "Trajectory of the observed body's centre of mass in the (a) " + in_caption("xz", "x-z") + ", (b) " + in_caption("xy", "x-y") +
+           " and (c) " + in_caption("yz", "y-z") + " planes, every case of the study overlaid; the green marker is the initial position.",
        3,
-       {{{"title", "(a) sagittal plane"}, {"kind", "trajectory"}, {"x", "x"}, {"y", "z"}, {"series", all}},
-        {{"title", "(b) transverse plane"}, {"kind", "trajectory"}, {"x", "x"}, {"y", "y"}, {"series", all}},
-        {{"title", "(c) frontal plane"}, {"kind", "trajectory"}, {"x", "y"}, {"y", "z"}, {"series", all}}});
+       {{{"title", "(a) " + plane("xz", "x-z") + " plane"}, {"kind", "trajectory"}, {"x", "x"}, {"y", "z"}, {"series", all}},
+        {{"title", "(b) " + plane("xy", "x-y") + " plane"}, {"kind", "trajectory"}, {"x", "x"}, {"y", "y"}, {"series", all}},
+        {{"title", "(c) " + plane("yz", "y-z") + " plane"}, {"kind", "trajectory"}, {"x", "y"}, {"y", "z"}, {"series", all}}});
   json kin = json::array();
   std::size_t k = 0;
   for (const char* a : {"x", "y", "z"})

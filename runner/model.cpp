@@ -27,7 +27,8 @@ std::optional<Model> build_model(const io::JsonDoc& doc, const json& model, Erro
   out.system = std::make_unique<core::System>();
   core::System& sys = *out.system;
   ObjectReader top(doc, model, Pointer(""), errors,
-                   {"name", "description", "gravity_m_s2", "observe", "constraint_tolerance_m", "bodies", "joints", "forces"});
+                   {"name", "description", "gravity_m_s2", "observe", "constraint_tolerance_m", "axis_names", "plane_names", "bodies", "joints",
+                    "forces"});
   if (!top.ok()) return std::nullopt;
   auto name = top.string("name");
   top.string("description", false);
@@ -201,6 +202,18 @@ std::optional<Model> build_model(const io::JsonDoc& doc, const json& model, Erro
     else if (!invalid_bodies.count(*obs)) top.error("observe", "the name of a body", top.get("observe"));
   }
   resolved["observe"] = bodies.empty() ? "" : bodies[static_cast<size_t>(out.observe)].name;
+  // what the global axes and planes mean, for the report's labels (README "Model file")
+  for (const auto& [key, names] : std::vector<std::pair<std::string, std::vector<std::string>>>{{"axis_names", {"x", "y", "z"}},
+                                                                                               {"plane_names", {"xz", "xy", "yz"}}}) {
+    const json* o = top.object(key, false);
+    if (!o) continue;
+    ObjectReader r(doc, *o, top.path(key), errors, names);
+    if (!r.ok()) continue;
+    json given = json::object();
+    for (const std::string& n : names)
+      if (auto v = r.string(n, false)) given[n] = *v;
+    if (!given.empty()) resolved[key] = given;
+  }
   if (errors.size() != errors_before) return std::nullopt;
 
   // the model's size (the extent of its centres of mass and lengths) scales the tolerances

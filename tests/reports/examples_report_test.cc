@@ -100,6 +100,24 @@ TEST_P(ExampleReport, PlotsEveryCaseWithoutEmptyPanelsOrPaperHeadings) {
   EXPECT_GE(figures, 3);
   EXPECT_GE(panels, 12);
 
+  // the axes and planes are named as the model names them (axis_names, plane_names), else by
+  // their letters: a model of one's own gets no anatomical word it did not write
+  const std::string study = ex["studies"][0]["id"].get<std::string>();
+  const std::string com = slurp(dir / "figures" / (study + "-com.svg"));
+  const json model = json::parse(slurp(dir / study / ex["studies"][0]["cases"][0]["id"].get<std::string>() / "model.json"));
+  if (model.contains("axis_names")) {
+    EXPECT_NE(com.find("x, " + model["axis_names"]["x"].get<std::string>() + " [m]"), std::string::npos);
+    EXPECT_NE(com.find("(a) " + model["plane_names"]["xz"].get<std::string>() + " plane"), std::string::npos);
+  } else {
+    EXPECT_NE(com.find("x [m]"), std::string::npos);
+    EXPECT_NE(com.find("(a) x-z plane"), std::string::npos);
+    std::string captions;
+    for (const Element& e : d.elements)
+      if (e.name == "figcaption") captions += e.text + "\n";
+    EXPECT_FALSE(std::regex_search(com + captions, std::regex("anteroposterior|mediolateral|superoinferior|sagittal|transverse|frontal")))
+        << "an anatomical name the model does not give";
+  }
+
   // headless Chromium: no console message, no failed load
   const fs::path profile = dir / ".chromium-profile";
   Proc c = run("timeout 120 /usr/bin/chromium --headless --no-sandbox --disable-gpu --disable-background-networking "
