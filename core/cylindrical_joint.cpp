@@ -1,5 +1,9 @@
 #include "core/cylindrical_joint.h"
 
+#include <numbers>
+
+#include "core/joint_coordinates.h"
+
 namespace talus::core {
 
 Eigen::MatrixXd CylindricalJoint::allowed_motions(const State& s, int nv) const {
@@ -12,8 +16,13 @@ Eigen::MatrixXd CylindricalJoint::allowed_motions(const State& s, int nv) const 
 }
 
 void CylindricalJoint::outputs(const State& s, double* out) const {
-  const Vec3 d = s[l_.i].point(l_.sPi) - s[l_.j].point(l_.sPj);
-  out[0] = d.dot(s[l_.j].A * l_.uj.cross(l_.wj));
+  const BodyState &bi = s[l_.i], &bj = s[l_.j];
+  const Vec3 a = l_.uj.cross(l_.wj);  // the axis in body j
+  const double deg = 180.0 / std::numbers::pi;
+  out[0] = angle_about(a, l_.uj, relative_rotation(bi, bj, Q0_) * l_.uj) * deg;
+  out[1] = (bi.w - bj.w).dot(bj.A * a) * deg;
+  out[2] = l_.translation(s);
+  out[3] = l_.translation_rate(s);
 }
 
 }  // namespace talus::core

@@ -60,9 +60,21 @@ Eigen::MatrixXd PrismaticJoint::allowed_motions(const State& s, int nv) const {
   return m;
 }
 
+double AxisLine::translation(const State& s) const {
+  const Vec3 d = s[i].point(sPi) - s[j].point(sPj);
+  return d.dot(s[j].A * uj.cross(wj));
+}
+
+double AxisLine::translation_rate(const State& s) const {
+  const BodyState &bi = s[i], &bj = s[j];
+  const Vec3 d = bi.point(sPi) - bj.point(sPj), axis = bj.A * uj.cross(wj);
+  const Vec3 dd = bi.rd + bi.w.cross(bi.A * sPi) - bj.rd - bj.w.cross(bj.A * sPj);
+  return dd.dot(axis) + d.dot(bj.w.cross(axis));
+}
+
 void PrismaticJoint::outputs(const State& s, double* out) const {
-  const Vec3 d = s[l_.i].point(l_.sPi) - s[l_.j].point(l_.sPj);
-  out[0] = d.dot(s[l_.j].A * l_.uj.cross(l_.wj));
+  out[0] = l_.translation(s);
+  out[1] = l_.translation_rate(s);
 }
 
 }  // namespace talus::core

@@ -19,6 +19,10 @@ struct AxisLine {
   void jacobian(const State& s, Eigen::Ref<Eigen::MatrixXd> out) const;
   void gamma(const State& s, Eigen::Ref<Eigen::VectorXd> out) const;
   std::vector<Constraint::Attachment> attachments() const;
+  // the joint's translation coordinate d·s (s the axis as body j carries it; 0 at the start, P on
+  // both bodies) and its rate d/dt (d·s) = ḋ·s + d·(ω_j × s)
+  double translation(const State& s) const;
+  double translation_rate(const State& s) const;
 };
 
 class PrismaticJoint final : public Constraint {
@@ -32,8 +36,8 @@ class PrismaticJoint final : public Constraint {
   std::vector<int> bodies() const override { return {l_.i, l_.j}; }
   std::vector<Attachment> attachments() const override { return l_.attachments(); }
   Eigen::MatrixXd allowed_motions(const State& s, int nv) const override;
-  std::vector<std::string> output_names() const override { return {"translation_m"}; }
-  void outputs(const State& s, double* out) const override;  // d·s_j, from the start
+  std::vector<std::string> output_names() const override { return {"translation_m", "rate_m_s"}; }
+  void outputs(const State& s, double* out) const override;  // d·s_j from the start, and its rate
   const AxisLine& line() const { return l_; }
 
  private:

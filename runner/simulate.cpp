@@ -35,14 +35,21 @@ std::vector<std::string> timeseries_columns(const core::System& sys) {
 }
 
 std::vector<std::pair<size_t, std::string>> coordinate_columns(const std::vector<std::string>& cols) {
+  // angles "<joint>.angle<suffix>_deg" -> "<joint><suffix>"; a translation "<joint>.translation_m"
+  // -> "<joint>", or "<joint>_translation" where the joint also turns (a cylindrical joint)
   std::vector<std::pair<size_t, std::string>> out;
   for (size_t k = 0; k < cols.size(); ++k) {
     const std::string& c = cols[k];
     const size_t dot = c.rfind('.');
     if (dot == std::string::npos) continue;
-    const std::string out_name = c.substr(dot + 1);
+    const std::string joint = c.substr(0, dot), out_name = c.substr(dot + 1);
+    if (out_name == "translation_m") {
+      const bool turns = std::find(cols.begin(), cols.end(), joint + ".angle_deg") != cols.end();
+      out.emplace_back(k, turns ? joint + "_translation" : joint);
+      continue;
+    }
     if (out_name.rfind("angle", 0) != 0 || out_name.size() < 9 || out_name.compare(out_name.size() - 4, 4, "_deg") != 0) continue;
-    out.emplace_back(k, c.substr(0, dot) + out_name.substr(5, out_name.size() - 9));  // "<joint>" + "_j"
+    out.emplace_back(k, joint + out_name.substr(5, out_name.size() - 9));  // "<joint>" + "_j"
   }
   return out;
 }

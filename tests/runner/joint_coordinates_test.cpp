@@ -10,6 +10,8 @@
 #include <numbers>
 #include <sstream>
 
+#include <unistd.h>
+
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
@@ -118,3 +120,86 @@ TEST(JointCoordinates, TheMotFileReproducesThePosesAndItsRatesAreItsDerivatives)
 }
 
 }  // namespace
+
+namespace {
+// a block sliding on an inclined rail (prismatic) and a sleeve sliding and turning on an inclined
+// rod (cylindrical), both under gravity from an initial velocity (and, for the sleeve, spin)
+const char* kSlidingModel = R"({
+ "name": "sliders", "gravity_m_s2": [0, 0, -9.81], "observe": "block",
+ "bodies": [
+  {"name": "base", "mass_kg": 10, "inertia_kg_m2": [1, 1, 1], "position_m": [0, 0, 0], "euler_parameters": [1, 0, 0, 0]},
+  {"name": "block", "mass_kg": 1, "inertia_kg_m2": [0.01, 0.02, 0.03], "position_m": [0.2, 0, 0.5], "euler_parameters": [1, 0, 0, 0],
+   "velocity_m_s": [0.48, 0, 0.64]},
+  {"name": "sleeve", "mass_kg": 2, "inertia_kg_m2": [0.02, 0.02, 0.01], "position_m": [-0.3, 0.1, 0.4], "euler_parameters": [1, 0, 0, 0],
+   "velocity_m_s": [0, 0.8, 0.6], "angular_velocity_rad_s": [0, 2.4, 1.8]}
+ ],
+ "joints": [
+  {"name": "fix", "type": "ground_fixed", "body": "base"},
+  {"name": "rail", "type": "prismatic", "body_i": "block", "body_j": "base", "point_m": [0.2, 0, 0.5], "axis": [0.6, 0, 0.8]},
+  {"name": "rod", "type": "cylindrical", "body_i": "sleeve", "body_j": "base", "point_m": [-0.3, 0.1, 0.4], "axis": [0, 0.8, 0.6]}
+ ],
+ "forces": [{"name": "gravity", "type": "gravity"}]
+})";
+}  // namespace
+
+// prismatic and cylindrical joints report their coordinates and rates: the translation along the
+// axis equals the body's displacement along it from the saved poses, the cylindrical joint's turn
+// equals the angle of the body's saved rotation about the axis, both within 1e-9, and each rate is
+// its coordinate's time derivative (central differences); the .mot carries them by name (a
+// prismatic joint's "<joint>", a cylindrical one's "<joint>" turn and "<joint>_translation")
+TEST(JointCoordinates, SlidingJointsReportTheirTranslationTurnAndRates) {
+  const fs::path dir = fs::temp_directory_path() / ("talus-sliders-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  talus::io::write_file(dir / "sliders.json", kSlidingModel);
+  talus::io::write_file(dir / "exp.json", R"({"name": "sliders", "model": "sliders.json", "defaults": {"horizon_s": 1.0, "report_step_s": 0.001},
+    "studies": [{"id": "s", "title": "s", "cases": [{"id": "free"}]}]})");
+  const auto ex = talus::runner::load_experiment(dir / "exp.json");
+  talus::runner::CaseSpec spec = *ex.all_cases().front();
+  const auto r = talus::runner::run_case(spec, ex.model_doc, true, spec.horizon_s);
+  ASSERT_TRUE(r.ok) << r.error;
+  const Table ts = csv(r.timeseries_csv, ',');
+  const Table poses = csv(r.poses_csv, ',');
+  const std::string mot = r.coordinates_mot;
+  const Table m = csv(mot.substr(mot.find("endheader\n") + 10), '\t');
+  EXPECT_EQ(m.cols, (std::vector<std::string>{"time", "rail", "rod", "rod_translation"}));
+  const Vector3d a_rail(0.6, 0, 0.8), a_rod(0, 0.8, 0.6);
+  auto pos = [&](size_t k, const char* body) {
+    const int c = poses.col(std::string(body) + ".x");
+    return Vector3d(poses.rows[k][c], poses.rows[k][c + 1], poses.rows[k][c + 2]);
+  };
+  auto rot = [&](size_t k, const char* body) {
+    const int c = poses.col(std::string(body) + ".e0");
+    const auto& p = poses.rows[k];
+    return Eigen::Quaterniond(p[c], p[c + 1], p[c + 2], p[c + 3]).normalized().toRotationMatrix();
+  };
+  double worst = 0.0, moved = 0.0, turned = 0.0;
+  const Vector3d u = a_rod.unitOrthogonal();
+  for (size_t k = 0; k < ts.rows.size(); ++k) {
+    const double rail = (pos(k, "block") - pos(0, "block")).dot(a_rail), rod_t = (pos(k, "sleeve") - pos(0, "sleeve")).dot(a_rod);
+    const Vector3d ru = rot(k, "sleeve") * rot(0, "sleeve").transpose() * u;
+    const double turn = std::atan2(a_rod.dot(u.cross(ru)), u.dot(ru)) / kDeg;
+    worst = std::max({worst, std::abs(ts.rows[k][ts.col("rail.translation_m")] - rail), std::abs(ts.rows[k][ts.col("rod.translation_m")] - rod_t),
+                      std::abs(ts.rows[k][ts.col("rod.angle_deg")] - turn) * kDeg});
+    moved = std::max(moved, std::abs(rail));
+    turned = std::max(turned, std::abs(turn));
+    EXPECT_EQ(m.rows[k][1], ts.rows[k][ts.col("rail.translation_m")]);
+    EXPECT_EQ(m.rows[k][2], ts.rows[k][ts.col("rod.angle_deg")]);
+    EXPECT_EQ(m.rows[k][3], ts.rows[k][ts.col("rod.translation_m")]);
+  }
+  EXPECT_LT(worst, 1e-9);
+  EXPECT_GT(moved, 0.1);
+  EXPECT_GT(turned, 30.0);
+  const double h = ts.rows[1][0] - ts.rows[0][0];
+  double worst_rate = 0.0;
+  for (size_t k = 1; k + 1 < ts.rows.size(); ++k)
+    for (const auto& [c, rc] : std::vector<std::pair<std::string, std::string>>{
+             {"rail.translation_m", "rail.rate_m_s"}, {"rod.translation_m", "rod.rate_m_s"}, {"rod.angle_deg", "rod.rate_deg_s"}}) {
+      const double fd = (ts.rows[k + 1][ts.col(c)] - ts.rows[k - 1][ts.col(c)]) / (2 * h);
+      const double v = ts.rows[k][ts.col(rc)];
+      worst_rate = std::max(worst_rate, std::abs(fd - v) / std::max(1.0, std::abs(v)));
+    }
+  std::printf("sliding joints: coordinates vs poses %.3e, rates vs central differences %.3e (relative); moved %.3f m, turned %.1f deg\n", worst,
+              worst_rate, moved, turned);
+  EXPECT_LT(worst_rate, 1e-4);
+  fs::remove_all(dir);
+}
