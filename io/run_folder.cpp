@@ -62,6 +62,7 @@ std::vector<SweepColumns> sweep_columns(const json& manifest) {
     c.metrics = strings(v.value("metrics", json()));
     c.claims = strings(v.value("claims", json()));
     c.factors = strings(v.value("factors", json()));
+    c.log_parameters = strings(v.value("log_parameters", json()));
     out.push_back(std::move(c));
   }
   return out;

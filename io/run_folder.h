@@ -54,6 +54,7 @@ std::string cost_csv(const nlohmann::json& cost);
 struct SweepColumns {
   std::string study, design;
   std::vector<std::string> parameters, metrics, claims, factors;
+  std::vector<std::string> log_parameters;  // drawn log-uniformly (a logarithmic axis in the report)
 };
 std::vector<SweepColumns> sweep_columns(const nlohmann::json& manifest);
 // the text of <study>/sweep.csv from the manifest: one row per case of the study (manifest order),

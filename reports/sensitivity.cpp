@@ -147,8 +147,9 @@ void sweep_figures(const rf::SweepTable& t, std::vector<FigureSpec>& out) {
   if (!numeric.empty() && !metrics.empty()) {
     FigureSpec f = spec(study, "scatter", "Metrics against parameters",
                         "Each metric of the sweep (rows) against each parameter (columns), one point per case, coloured by "
-                        "factor, with the least-squares trend line of each factor; each panel's title gives Spearman's rank "
-                        "correlation ρs per factor (from " + study + "/sweep.csv).");
+                        "factor, with the least-squares trend line of each factor (against the logarithm of a log-uniform parameter, "
+                        "drawn on a logarithmic axis); each panel's title gives Spearman's rank correlation ρs per factor (from " +
+                            study + "/sweep.csv).");
     f.fig.cols = static_cast<int>(numeric.size());
     f.fig.plot_w = 240;
     f.fig.plot_h = 170;
@@ -157,9 +158,15 @@ void sweep_figures(const rf::SweepTable& t, std::vector<FigureSpec>& out) {
         Panel p;
         p.xlabel = p.xname = params[k];
         p.ylabel = p.yname = metrics[m];
+        // a log-uniform parameter on a logarithmic axis, its trend fitted against log10 of it
+        const auto& logs = t.columns.log_parameters;
+        p.log_x = std::find(logs.begin(), logs.end(), params[k]) != logs.end();
         std::string rhos;
         for (size_t q = 0; q < factors.size(); ++q) {
           const auto x = column(factors[q], true, k), y = column(factors[q], false, m);
+          std::vector<double> xt = x;
+          if (p.log_x)
+            for (double& v : xt) v = v > 0 ? std::log10(v) : kNaN;
           Series s;
           s.label = factor_label(factors[q]);
           s.kind = Kind::Marker;
@@ -168,15 +175,16 @@ void sweep_figures(const rf::SweepTable& t, std::vector<FigureSpec>& out) {
           s.x = x;
           s.y = y;
           p.series.push_back(s);
-          const auto [a, b] = trend(x, y);
+          const auto [a, b] = trend(xt, y);
           if (std::isfinite(b)) {
             const auto [lo, hi] = std::minmax_element(x.begin(), x.end());
+            auto at = [&](double v) { return p.log_x ? std::log10(v) : v; };
             Series l;
             l.label = factor_label(factors[q]) + " trend";
             l.style.color = colour(q);
             l.style.width = 1.6;
             l.x = {*lo, *hi};
-            l.y = {a + b * *lo, a + b * *hi};
+            l.y = {a + b * at(*lo), a + b * at(*hi)};
             l.in_legend = false;
             p.series.push_back(l);
           }

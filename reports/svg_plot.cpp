@@ -63,7 +63,14 @@ struct Axes {
   Ticks xt, yt;
   bool log_y = false;
   double ylo_log = 0, yhi_log = 1;  // decades for log axes
-  double X(double x) const { return x0 + (x - xt.lo) / (xt.hi - xt.lo) * w; }
+  bool log_x = false;
+  double xlo_log = 0, xhi_log = 1;
+  double X(double x) const {
+    if (log_x) return x0 + (std::log10(x) - xlo_log) / (xhi_log - xlo_log) * w;
+    return x0 + (x - xt.lo) / (xt.hi - xt.lo) * w;
+  }
+  // x of a tick value (a decade's exponent on a log axis)
+  double X_tick(double v) const { return log_x ? x0 + (v - xlo_log) / (xhi_log - xlo_log) * w : X(v); }
   double Y(double y) const {
     if (log_y) return y0 + h - (std::log10(y) - ylo_log) / (yhi_log - ylo_log) * h;
     return y0 + h - (y - yt.lo) / (yt.hi - yt.lo) * h;
@@ -108,6 +115,7 @@ void panel_ranges(const Panel& p, Range& xr, Range& yr) {
     for (std::size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
       if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i])) continue;
       if (p.log_y && !(s.y[i] > 0)) continue;
+      if (p.log_x && !(s.x[i] > 0)) continue;
       xr.add(s.x[i]);
       yr.add(s.y[i]);
     }
@@ -130,6 +138,19 @@ Axes make_axes(const Panel& p, double x0, double y0, double w, double h) {
   }
   if (p.y_from_zero) yr.add(0);
   a.xt = fitting_ticks(xr.lo, xr.hi, w, w > 300 ? 6 : 5);
+  if (p.log_x) {
+    // whole decades around the data, a tick at each (every second or third when there are many)
+    a.log_x = true;
+    a.xlo_log = std::floor(std::log10(xr.lo));
+    a.xhi_log = std::ceil(std::log10(xr.hi));
+    if (a.xhi_log <= a.xlo_log) a.xhi_log = a.xlo_log + 1;
+    const int span = static_cast<int>(a.xhi_log - a.xlo_log);
+    const int every = span > 12 ? 3 : span > 6 ? 2 : 1;
+    a.xt.values.clear();
+    a.xt.exponent = 0;
+    for (int e = static_cast<int>(a.xlo_log); e <= static_cast<int>(a.xhi_log); ++e)
+      if ((e - static_cast<int>(a.xlo_log)) % every == 0) a.xt.values.push_back(e);
+  }
   if (p.log_y) {
     a.ylo_log = std::floor(std::log10(yr.lo));
     a.yhi_log = std::ceil(std::log10(yr.hi));
@@ -171,7 +192,7 @@ void append_path_line(std::string& out, const Axes& a, const Series& s, bool log
   std::string d;
   bool pen = false;
   for (std::size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
-    bool ok = std::isfinite(s.x[i]) && std::isfinite(s.y[i]) && (!log_y || s.y[i] > 0);
+    bool ok = std::isfinite(s.x[i]) && std::isfinite(s.y[i]) && (!log_y || s.y[i] > 0) && (!a.log_x || s.x[i] > 0);
     if (!ok) {
       pen = false;
       continue;
@@ -218,7 +239,7 @@ void append_segments(std::string& out, const Axes& a, const Series& s) {
 
 void append_markers(std::string& out, const Axes& a, const Series& s) {
   for (std::size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
-    if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i])) continue;
+    if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i]) || (a.log_x && !(s.x[i] > 0)) || (a.log_y && !(s.y[i] > 0))) continue;
     out += "<circle class=\"marker\" data-label=\"" + xml_escape(s.label) + "\" cx=\"" + px(a.X(s.x[i])) +
            "\" cy=\"" + px(a.Y(s.y[i])) + "\" r=\"" + fixed(s.style.width, 1) + "\" fill=\"" + s.style.color +
            "\" stroke=\"#ffffff\" stroke-width=\"1\"/>\n";
@@ -252,7 +273,7 @@ void append_axes(std::string& out, const Axes& a, const Panel& p) {
   // grid
   std::string grid;
   if (!bars)
-    for (double v : a.xt.values) grid += (grid.empty() ? "M" : " M") + px(a.X(v)) + "," + px(a.y0) + " V" + px(bottom);
+    for (double v : a.xt.values) grid += (grid.empty() ? "M" : " M") + px(a.X_tick(v)) + "," + px(a.y0) + " V" + px(bottom);
   for (double v : a.yt.values) {
     double y = a.log_y ? a.y0 + a.h - (v - a.ylo_log) / (a.yhi_log - a.ylo_log) * a.h : a.Y(v);
     grid += (grid.empty() ? "M" : " M") + px(a.x0) + "," + px(y) + " H" + px(right);
@@ -273,10 +294,11 @@ void append_axes(std::string& out, const Axes& a, const Panel& p) {
               xml_escape(p.categories[c]) + "</text>\n";
   } else {
     for (double v : a.xt.values) {
-      double x = a.X(v);
+      double x = a.X_tick(v);
       ticks += " M" + px(x) + "," + px(bottom) + " v-4";
       text += "<text class=\"tick-label\" x=\"" + px(x) + "\" y=\"" + px(bottom + 16) +
-              "\" text-anchor=\"middle\" font-size=\"" + fixed(kTickFont, 0) + "\">" + tick_label(v, a.xt) + "</text>\n";
+              "\" text-anchor=\"middle\" font-size=\"" + fixed(kTickFont, 0) + "\">" +
+              (a.log_x ? pow10_label(static_cast<int>(v)) : tick_label(v, a.xt)) + "</text>\n";
     }
   }
   for (double v : a.yt.values) {
@@ -461,7 +483,7 @@ std::vector<PanelMap> panel_maps(const Figure& fig) {
     const Axes a = make_axes(fig.panels[k], c * cell_w + kMarginLeft, legend_h + r * cell_h + kMarginTop, fig.plot_w, fig.plot_h);
     PanelMap m;
     m.x0 = a.x0, m.y0 = a.y0, m.w = a.w, m.h = a.h;
-    m.xlo = a.xt.lo, m.xhi = a.xt.hi;
+    m.xlo = a.log_x ? a.xlo_log : a.xt.lo, m.xhi = a.log_x ? a.xhi_log : a.xt.hi;
     m.log_y = a.log_y;
     m.ylo = a.log_y ? a.ylo_log : a.yt.lo;
     m.yhi = a.log_y ? a.yhi_log : a.yt.hi;

@@ -44,6 +44,7 @@ struct Panel {
   std::vector<Series> series;
   bool equal_aspect = false;
   bool log_y = false;
+  bool log_x = false;  // decades on x (points with x <= 0 are left out)
   std::vector<std::string> categories;  // bar panels: one group per category
   bool bar_values = true;               // bar panels: print each bar's value above it
   bool y_from_zero = false;

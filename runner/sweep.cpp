@@ -236,8 +236,14 @@ json columns_json(const Spec& spec) {
   for (auto it = spec.metrics.begin(); it != spec.metrics.end(); ++it) metrics.push_back(it.key());
   for (const auto& c : spec.claims) cl.push_back(id_text(c["id"]));
   for (const auto& f : spec.factors) factors.push_back(f.id);
-  return {{"design", design_name(spec.design)}, {"parameters", params}, {"metrics", metrics}, {"claims", cl},
-          {"factors", factors}, {"seed", spec.seed}, {"samples", spec.samples}};
+  json out = {{"design", design_name(spec.design)}, {"parameters", params}, {"metrics", metrics}, {"claims", cl},
+              {"factors", factors}, {"seed", spec.seed}, {"samples", spec.samples}};
+  // the parameters drawn log-uniformly: the report scatters them on a logarithmic axis
+  json logs = json::array();
+  for (const auto& p : spec.parameters)
+    if (p.dist == Dist::log_uniform) logs.push_back(p.name);
+  if (!logs.empty()) out["log_parameters"] = logs;
+  return out;
 }
 
 // --- parsing -----------------------------------------------------------------------------------

@@ -119,4 +119,67 @@ TEST(Sensitivity, OneAtATimeGivesVariedColumnAndATornado) {
   fs::remove_all(dir);
 }
 
+// a log-uniform parameter is scattered on a logarithmic axis: decade ticks (10^k labels), each
+// point at x0 + (log10 v - k_lo)/(k_hi - k_lo) w between the first and last decade's ticks, and a
+// uniform one on a linear axis in the same figure
+TEST(Sensitivity, ALogUniformParameterIsScatteredOnALogarithmicAxis) {
+  const fs::path dir = fs::temp_directory_path() / ("talus-logx-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const json ex = {
+      {"name", "logx"}, {"model", TALUS_TEST_SOURCE_DIR "/experiments/examples/models/double_pendulum.json"},
+      {"defaults", {{"horizon_s", 0.1}, {"report_step_s", 0.01}}},
+      {"studies", json::array({{{"id", "l"},
+                                {"sweep", {{"design", "random"}, {"samples", 12}, {"seed", 3}, {"keep_series", "none"},
+                                           {"parameters", json::array({{{"name", "m2"}, {"path", "bodies/rod2/mass_kg"},
+                                                                        {"distribution", {{"type", "log_uniform"}, {"min", 0.01}, {"max", 10.0}}}},
+                                                                       {{"name", "gz"}, {"path", "gravity_m_s2/2"},
+                                                                        {"distribution", {{"type", "uniform"}, {"min", -12.0}, {"max", -6.0}}}}})},
+                                           {"metrics", {{"z_end_m", {{"metric", "value_at"}, {"column", "z"}, {"from_end_s", 0}}}}}}}}})}};
+  std::ofstream(dir / "exp.json") << ex.dump(1);
+  const auto o = talus::test::shell(std::string(TALUS_BINARY) + " run " + (dir / "exp.json").string() +
+                                    " --no-render --no-cost --no-progress --out " + (dir / "out").string());
+  ASSERT_EQ(o.rc, 0) << o.output;
+  const std::string svg = talus::io::read_file(dir / "out" / "figures" / "sweep-l-scatter.svg");
+  const auto t = talus::io::parse_text_csv(talus::io::read_file(dir / "out" / "l" / rf::kSweep), "sweep.csv");
+  const int m2 = t.column("m2");
+  ASSERT_GE(m2, 0);
+  double lo = INFINITY, hi = 0;
+  for (const auto& r : t.rows) {
+    lo = std::min(lo, std::stod(r[static_cast<size_t>(m2)]));
+    hi = std::max(hi, std::stod(r[static_cast<size_t>(m2)]));
+  }
+  const int k_lo = static_cast<int>(std::floor(std::log10(lo))), k_hi = static_cast<int>(std::ceil(std::log10(hi)));
+  ASSERT_GE(k_hi - k_lo, 2) << "the samples span decades";
+  // the first panel's (m2's) x ticks: a label 10^k at each decade from k_lo to k_hi, evenly spaced
+  std::vector<double> tick_x;
+  std::vector<std::string> tick_label;
+  for (size_t at = svg.find("<text class=\"tick-label\""); at != std::string::npos; at = svg.find("<text class=\"tick-label\"", at + 1)) {
+    const std::string el = svg.substr(at, svg.find("</text>", at) - at);
+    if (el.find("text-anchor=\"middle\"") == std::string::npos) break;
+    const size_t xq = el.find(" x=\"") + 4;
+    tick_x.push_back(std::stod(el.substr(xq, el.find('"', xq) - xq)));
+    tick_label.push_back(el.substr(el.find('>') + 1));
+  }
+  ASSERT_EQ(tick_x.size(), static_cast<size_t>(k_hi - k_lo + 1));
+  for (int k = k_lo; k <= k_hi; ++k) {
+    const std::string e = k < 0 ? "\u2212" + std::to_string(-k) : std::to_string(k);
+    EXPECT_EQ(tick_label[static_cast<size_t>(k - k_lo)], "10<tspan dy=\"-5\" font-size=\"0.8em\">" + e + "</tspan>");
+  }
+  for (size_t k = 2; k < tick_x.size(); ++k) EXPECT_NEAR(tick_x[k] - tick_x[k - 1], tick_x[1] - tick_x[0], 0.11) << "decades evenly spaced";
+  // each case's marker in the first panel (the first markers of the file) where log10 m2 puts it
+  std::vector<double> cx;
+  for (size_t at = svg.find("<circle class=\"marker\""); at != std::string::npos && cx.size() < t.rows.size();
+       at = svg.find("<circle class=\"marker\"", at + 1)) {
+    const size_t q = svg.find(" cx=\"", at) + 5;
+    cx.push_back(std::stod(svg.substr(q, svg.find('"', q) - q)));
+  }
+  ASSERT_EQ(cx.size(), t.rows.size());
+  for (size_t i = 0; i < t.rows.size(); ++i) {
+    const double v = std::stod(t.rows[i][static_cast<size_t>(m2)]);
+    EXPECT_NEAR(cx[i], tick_x.front() + (std::log10(v) - k_lo) / (k_hi - k_lo) * (tick_x.back() - tick_x.front()), 0.11) << v;  // px has 1 decimal
+  }
+  fs::remove_all(dir);
+}
+
 }  // namespace
