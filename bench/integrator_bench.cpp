@@ -69,7 +69,6 @@ int main(int argc, char** argv) {
   const auto exp = talus::runner::load_experiment(file);
   std::printf("integration methods on the 5-s cases of %s\n", file.c_str());
   std::printf("%-30s %-22s %7s %9s %8s %8s %11s\n", "case", "method", "rtol", "wall s", "nfe", "nfe_ls", "error m");
-  const Method methods[] = {Method::kBdf, Method::kAdams, Method::kErkDormandPrince, Method::kErkVerner, Method::kErkFehlberg};
   for (const auto* c : exp.all_cases()) {
     const talus::jc::Options o = options_of(*c);
     const talus::jc::FootModel m(o);
@@ -88,7 +87,7 @@ int main(int argc, char** argv) {
     const double rk4_s = seconds_since(t0);
     std::printf("%-30s %-22s %7s %9.4f %8ld %8s %11.3e\n", c->dir().c_str(), "RK4 joint coordinates", "h=1ms", rk4_s, 4 * n_out, "-",
                 max_distance(com_of(rk4), ref));
-    for (Method me : methods) {
+    for (Method me : talus::core::kMethods) {
       for (double tol : {1e-8, 1e-10}) {
         talus::runner::CaseSpec spec = *c;
         spec.solver.method = me;

@@ -3,14 +3,18 @@
 // with the last rod's end moving at 1 m/s along y (projected onto what the joints allow), gravity
 // -z, 3 s. For each N and each configuration (integration method, dense or sparse Schur
 // complement, docs/equations.md) it prints the CVODE counters (steps, RHS evaluations, the RHS
-// evaluations of the difference-quotient Jacobians, Jacobian evaluations), the wall time, the
-// cost per step and the error of the free end's centre of mass against a tight reference
-// (BDF, sparse, rtol = atol = 1e-13, computed once per N; the largest distance over the instants every 0.01 s), then
-// the growth exponents of the cost per step between successive N.
-// Usage: scaling_bench [--n 2,5,10,20,40] [--rtol 1e-10] [--configs bdf-dense,bdf-sparse,adams-sparse,adams-sparse@1e-12]
-//                      [--no-reference]   (a config METHOD-dense|sparse[@TOL]; METHOD bdf, adams, dp5, verner)
+// evaluations of the linear solver: the difference-quotient Jacobians of bdf, the Jacobian-times-
+// vector products of bdf_krylov; Jacobian evaluations; GMRES iterations), the wall and CPU time,
+// the cost per step (CPU time / steps) and the error of the free end's centre of mass against a
+// tight reference (rtol = atol = 1e-13, --reference's method, sparse, computed once per N; the
+// largest distance over the instants every 0.01 s), then the growth exponents of the cost per step
+// between successive N and their least-squares fit over all N (docs/benchmarks.md, "Scaling").
+// Usage: scaling_bench [--n 2,5,10,20,40] [--rtol 1e-10] [--configs bdf-sparse,bdf_krylov-sparse,adams-sparse,adams-sparse@1e-12]
+//                      [--reference bdf|adams|bdf_krylov] [--krylov-dim K] [--no-reference]
+//   (a config METHOD-dense|sparse[@TOL]; METHOD a solver method name of core/cvode_integrator.h, or dp5, verner)
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <cstdio>
 #include <cstring>
 #include <map>
@@ -52,10 +56,11 @@ struct Config {
   talus::core::SchurSolver schur;
   double tol = 0.0;  // 0: --rtol
 };
+int g_krylov_dim = 0;  // --krylov-dim (0: the integrator's default)
 
 struct Result {
   talus::core::SolverCounters c;
-  double wall = 0.0;
+  double wall = 0.0, cpu = 0.0;
   std::vector<talus::core::Vec3> end;  // the last rod's centre of mass every kStep
 };
 
@@ -71,8 +76,10 @@ Result run(int n, const Config& cfg, double tol) {
   st.method = cfg.method;
   st.rtol = st.atol = tol;
   st.max_order = cfg.method == talus::core::Method::kAdams ? 12 : 5;
+  st.krylov_max_dim = g_krylov_dim;
   Result r;
   const auto t0 = Clock::now();
+  const std::clock_t c0 = std::clock();
   talus::core::CvodeIntegrator integ(sys, st);
   const int steps = static_cast<int>(std::lround(kHorizon / kStep));
   for (int k = 0; k <= steps; ++k) {
@@ -81,6 +88,7 @@ Result run(int n, const Config& cfg, double tol) {
     r.end.emplace_back(y[7 * n], y[7 * n + 1], y[7 * n + 2]);
   }
   r.wall = std::chrono::duration<double>(Clock::now() - t0).count();
+  r.cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
   r.c = integ.counters();
   return r;
 }
@@ -93,13 +101,39 @@ std::vector<std::string> split(const std::string& s) {
   return out;
 }
 
+bool method_of(const std::string& name, talus::core::Method& out) {
+  for (auto k : talus::core::kMethods)
+    if (name == talus::core::method_name(k)) {
+      out = k;
+      return true;
+    }
+  if (name != "dp5" && name != "verner") return false;
+  out = name == "dp5" ? talus::core::Method::kErkDormandPrince : talus::core::Method::kErkVerner;
+  return true;
+}
+
+// the least-squares slope of log y against log x
+double fitted_exponent(const std::vector<int>& x, const std::vector<double>& y) {
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  const double n = static_cast<double>(x.size());
+  for (size_t k = 0; k < x.size(); ++k) {
+    const double lx = std::log(double(x[k])), ly = std::log(y[k]);
+    sx += lx, sy += ly, sxx += lx * lx, sxy += lx * ly;
+  }
+  return (n * sxy - sx * sy) / (n * sxx - sx * sx);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   std::vector<int> sizes = {2, 5, 10, 20, 40};
   double rtol = 1e-10;
   bool reference = true;
-  std::vector<std::string> names = {"bdf-dense", "bdf-sparse", "adams-sparse"};
+  talus::core::Method ref_method = talus::core::Method::kBdf;
+  std::vector<std::string> names = {"bdf-sparse", "bdf_krylov-sparse", "adams-sparse"};
+  const char* usage =
+      "usage: scaling_bench [--n 2,5,10,20,40] [--rtol 1e-10] [--configs bdf-sparse,bdf_krylov-sparse,adams-sparse] "
+      "[--reference bdf|adams|bdf_krylov] [--krylov-dim K] [--no-reference]\n";
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--n" && i + 1 < argc) {
@@ -108,8 +142,10 @@ int main(int argc, char** argv) {
     } else if (a == "--rtol" && i + 1 < argc) rtol = std::stod(argv[++i]);
     else if (a == "--configs" && i + 1 < argc) names = split(argv[++i]);
     else if (a == "--no-reference") reference = false;
+    else if (a == "--krylov-dim" && i + 1 < argc) g_krylov_dim = std::stoi(argv[++i]);
+    else if (a == "--reference" && i + 1 < argc && method_of(argv[i + 1], ref_method)) ++i;
     else {
-      std::fprintf(stderr, "usage: scaling_bench [--n 2,5,10,20,40] [--rtol 1e-10] [--configs bdf-dense,bdf-sparse,adams-sparse] [--no-reference]\n");
+      std::fputs(usage, stderr);
       return 64;
     }
   }
@@ -121,15 +157,16 @@ int main(int argc, char** argv) {
     const std::string meth = base.substr(0, dash), la = dash == std::string::npos ? "" : base.substr(dash + 1);
     Config c{nm, talus::core::Method::kBdf, la == "dense" ? talus::core::SchurSolver::kDense : talus::core::SchurSolver::kSparse,
              at == std::string::npos ? 0.0 : std::stod(nm.substr(at + 1))};
-    if (meth == "adams") c.method = talus::core::Method::kAdams;
-    else if (meth == "verner") c.method = talus::core::Method::kErkVerner;
-    else if (meth == "dp5") c.method = talus::core::Method::kErkDormandPrince;
+    if (!method_of(meth, c.method)) {
+      std::fprintf(stderr, "scaling_bench: unknown method \"%s\" in config \"%s\"\n%s", meth.c_str(), nm.c_str(), usage);
+      return 64;
+    }
     configs.push_back(c);
   }
   std::printf("chains of N rods on spherical joints, %.0f s, rtol = atol = %g; error: the free end's centre of mass against "
-              "BDF, sparse, at rtol = atol = 1e-13\n", kHorizon, rtol);
-  std::printf("%-14s %4s %8s %9s %9s %6s %10s %12s %12s\n", "config", "N", "steps", "RHS", "RHS(Jac)", "Jac", "wall_s",
-              "us/step", "error_m");
+              "%s, sparse, at rtol = atol = 1e-13; us/step: CPU time per step\n", kHorizon, rtol, talus::core::method_name(ref_method));
+  std::printf("%-20s %4s %8s %9s %9s %6s %8s %6s %9s %9s %10s %11s\n", "config", "N", "steps", "RHS", "RHS(LS)", "Jac", "lin_it",
+              "lin_cf", "wall_s", "cpu_s", "us/step", "error_m");
   std::map<int, Result> refs;
   for (const Config& cfg : configs) {
     std::vector<double> per_step;
@@ -137,21 +174,22 @@ int main(int argc, char** argv) {
       const Result r = run(n, cfg, cfg.tol > 0.0 ? cfg.tol : rtol);
       double err = NAN;
       if (reference) {
-        if (!refs.count(n)) refs[n] = run(n, {"ref", talus::core::Method::kBdf, talus::core::SchurSolver::kSparse}, 1e-13);
+        if (!refs.count(n)) refs[n] = run(n, {"ref", ref_method, talus::core::SchurSolver::kSparse}, 1e-13);
         const Result& ref = refs[n];
         err = 0.0;
         for (size_t k = 0; k < r.end.size(); ++k) err = std::max(err, (r.end[k] - ref.end[k]).norm());
       }
-      const double us = 1e6 * r.wall / static_cast<double>(std::max(1L, r.c.nsteps));
+      const double us = 1e6 * r.cpu / static_cast<double>(std::max(1L, r.c.nsteps));
       per_step.push_back(us);
-      std::printf("%-14s %4d %8ld %9ld %9ld %6ld %10.3f %12.1f %12.3e\n", cfg.name.c_str(), n, r.c.nsteps, r.c.nfe, r.c.nfe_ls,
-                  r.c.nje, r.wall, us, err);
+      std::printf("%-20s %4d %8ld %9ld %9ld %6ld %8ld %6ld %9.3f %9.3f %10.1f %11.3e\n", cfg.name.c_str(), n, r.c.nsteps, r.c.nfe,
+                  r.c.nfe_ls, r.c.nje, r.c.nli, r.c.nlcf, r.wall, r.cpu, us, err);
       std::fflush(stdout);
     }
-    std::printf("%-14s cost per step grows like N^p:", cfg.name.c_str());
+    std::printf("%-20s cost per step grows like N^p:", cfg.name.c_str());
     for (size_t k = 1; k < sizes.size(); ++k)
       std::printf("  %d->%d p = %.2f", sizes[k - 1], sizes[k],
                   std::log(per_step[k] / per_step[k - 1]) / std::log(double(sizes[k]) / sizes[k - 1]));
+    if (sizes.size() >= 2) std::printf("  fitted over all N: p = %.2f", fitted_exponent(sizes, per_step));
     std::printf("\n");
   }
   return 0;

@@ -6,6 +6,7 @@
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
 #include <sunlinsol/sunlinsol_dense.h>
+#include <sunlinsol/sunlinsol_spgmr.h>
 #include <sunmatrix/sunmatrix_dense.h>
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
@@ -50,6 +51,7 @@ int rhs_callback(sunrealtype t, N_Vector y, N_Vector ydot, void* user) {
 const char* method_name(Method m) {
   switch (m) {
     case Method::kBdf: return "bdf";
+    case Method::kBdfKrylov: return "bdf_krylov";
     case Method::kAdams: return "adams";
     case Method::kErkDormandPrince: return "erk_dormand_prince_5";
     case Method::kErkVerner: return "erk_verner_8";
@@ -61,6 +63,8 @@ const char* method_name(Method m) {
 const char* method_description(Method m) {
   switch (m) {
     case Method::kBdf: return "CVODE BDF, dense direct linear solver, difference-quotient Jacobian";
+    case Method::kBdfKrylov:
+      return "CVODE BDF, matrix-free GMRES (SPGMR, unpreconditioned), difference-quotient Jacobian-times-vector";
     case Method::kAdams: return "CVODE Adams-Moulton, fixed-point iteration (no Jacobian)";
     case Method::kErkDormandPrince: return "ARKODE explicit Runge-Kutta, Dormand-Prince 5(4)";
     case Method::kErkVerner: return "ARKODE explicit Runge-Kutta, Verner 8(5)";
@@ -100,7 +104,8 @@ CvodeIntegrator::CvodeIntegrator(System& system, const SolverSettings& st)
   for (int i = 0; i < sys_.nv(); ++i) y[sys_.nq() + i] = v(i);
   for (int i = sys_.nq() + sys_.nv(); i < n_; ++i) y[i] = 0.0;
   method_ = st.method;
-  if (st.method != Method::kBdf && st.method != Method::kAdams) {
+  const bool cvode = st.method == Method::kBdf || st.method == Method::kBdfKrylov || st.method == Method::kAdams;
+  if (!cvode) {
     m.erk = check_ptr(ERKStepCreate(rhs_callback, 0.0, m.y, m.ctx), "ERKStepCreate");
     check_ark(ERKStepSetUserData(m.erk, this), "ERKStepSetUserData");
     check_ark(ERKStepSStolerances(m.erk, st.rtol, st.atol), "ERKStepSStolerances");
@@ -124,6 +129,16 @@ CvodeIntegrator::CvodeIntegrator(System& system, const SolverSettings& st)
   if (st.method == Method::kAdams) {
     m.NLS = check_ptr(SUNNonlinSol_FixedPoint(m.y, 0, m.ctx), "SUNNonlinSol_FixedPoint");
     check(CVodeSetNonlinearSolver(m.mem, m.NLS), "CVodeSetNonlinearSolver");
+    return;
+  }
+  if (st.method == Method::kBdfKrylov) {
+    // Newton's linear systems (I - γJ) x = b by GMRES on products J u ≈ (f(y + σu) - f(y)) / σ, one
+    // RHS evaluation each (CVODE's default Jacobian-times-vector, CVodeSetJacTimes(NULL, NULL)):
+    // O(n) memory and no factorization, so the cost of a step stays that of a few RHS evaluations
+    const int maxl = st.krylov_max_dim > 0 ? st.krylov_max_dim : kKrylovMaxDim;
+    m.LS = check_ptr(SUNLinSol_SPGMR(m.y, SUN_PREC_NONE, maxl, m.ctx), "SUNLinSol_SPGMR");
+    check(CVodeSetLinearSolver(m.mem, m.LS, nullptr), "CVodeSetLinearSolver");
+    check(CVodeSetJacTimes(m.mem, nullptr, nullptr), "CVodeSetJacTimes");
     return;
   }
   m.A = check_ptr(SUNDenseMatrix(n_, n_, m.ctx), "SUNDenseMatrix");
@@ -168,9 +183,13 @@ SolverCounters CvodeIntegrator::counters() const {
   }
   void* mem = impl_->mem;
   check(CVodeGetNumRhsEvals(mem, &c.nfe), "CVodeGetNumRhsEvals");
-  if (method_ == Method::kBdf) check(CVodeGetNumLinRhsEvals(mem, &c.nfe_ls), "CVodeGetNumLinRhsEvals");
+  if (method_ != Method::kAdams) check(CVodeGetNumLinRhsEvals(mem, &c.nfe_ls), "CVodeGetNumLinRhsEvals");
   check(CVodeGetNumSteps(mem, &c.nsteps), "CVodeGetNumSteps");
   if (method_ == Method::kBdf) check(CVodeGetNumJacEvals(mem, &c.nje), "CVodeGetNumJacEvals");
+  if (method_ == Method::kBdfKrylov) {
+    check(CVodeGetNumLinIters(mem, &c.nli), "CVodeGetNumLinIters");
+    check(CVodeGetNumLinConvFails(mem, &c.nlcf), "CVodeGetNumLinConvFails");
+  }
   check(CVodeGetNumErrTestFails(mem, &c.netf), "CVodeGetNumErrTestFails");
   check(CVodeGetNumNonlinSolvIters(mem, &c.nni), "CVodeGetNumNonlinSolvIters");
   check(CVodeGetNumNonlinSolvConvFails(mem, &c.nncf), "CVodeGetNumNonlinSolvConvFails");

@@ -19,8 +19,12 @@ struct SolverError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-enum class Method { kBdf, kAdams, kErkDormandPrince, kErkVerner, kErkFehlberg };
-// the experiment file's names ("bdf", "adams", "erk_dormand_prince_5", "erk_verner_8", "erk_fehlberg_8")
+enum class Method { kBdf, kBdfKrylov, kAdams, kErkDormandPrince, kErkVerner, kErkFehlberg };
+// every method, in the order the experiment's schema and error messages list them
+inline constexpr Method kMethods[] = {Method::kBdf,           Method::kBdfKrylov,  Method::kAdams,
+                                      Method::kErkDormandPrince, Method::kErkVerner, Method::kErkFehlberg};
+// the experiment file's names ("bdf", "bdf_krylov", "adams", "erk_dormand_prince_5", "erk_verner_8",
+// "erk_fehlberg_8")
 const char* method_name(Method m);
 // the manifest's description of the method
 const char* method_description(Method m);
@@ -33,16 +37,21 @@ struct SolverSettings {
   long max_steps = 100000;   // per output interval (CVodeSetMaxNumSteps)
   double max_step = 0.0;     // 0 = no limit
   double initial_step = 0.0; // 0 = CVODE's estimate
+  int krylov_max_dim = 0;    // bdf_krylov: the GMRES subspace's largest dimension (0 = kKrylovMaxDim)
 };
+// the default Krylov subspace dimension of bdf_krylov (docs/benchmarks.md, "Scaling")
+inline constexpr int kKrylovMaxDim = 10;
 
 struct SolverCounters {
   long nfe = 0;     // RHS evaluations by the integrator
-  long nfe_ls = 0;  // RHS evaluations for the difference-quotient Jacobian
+  long nfe_ls = 0;  // RHS evaluations for the difference-quotient Jacobian (bdf_krylov: its products)
   long nsteps = 0;
   long nje = 0;     // Jacobian evaluations
   long netf = 0;    // error-test failures
   long nni = 0;     // nonlinear iterations
   long nncf = 0;    // nonlinear convergence failures
+  long nli = 0;     // bdf_krylov: linear (GMRES) iterations
+  long nlcf = 0;    // bdf_krylov: linear convergence failures
   long bad_states = 0;  // RHS calls refused because the constraint matrix was near singular
   double last_step = 0.0;
 };

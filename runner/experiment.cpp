@@ -25,13 +25,12 @@ void read_settings(ObjectReader& r, CaseSpec& c, std::vector<std::pair<std::stri
   if (const json* sv = r.object("solver", false)) {
     ObjectReader s(r.doc(), *sv, r.path("solver"), r.errors(),
                    {"method", "rtol", "atol", "max_order", "max_steps", "max_step_s", "initial_step_s", "baumgarte_alpha",
-                    "baumgarte_beta", "euler_stabilization_per_s"});
+                    "baumgarte_beta", "euler_stabilization_per_s", "krylov_max_dim"});
     if (auto m = s.string("method", false)) {
       // the integration method (core/cvode_integrator.h; README "Integration methods")
       bool found = false;
       std::string names;
-      for (auto k : {core::Method::kBdf, core::Method::kAdams, core::Method::kErkDormandPrince, core::Method::kErkVerner,
-                     core::Method::kErkFehlberg}) {
+      for (auto k : core::kMethods) {
         names += (names.empty() ? "\"" : ", \"") + std::string(core::method_name(k)) + "\"";
         if (*m == core::method_name(k)) { c.solver.method = k; found = true; }
       }
@@ -43,6 +42,8 @@ void read_settings(ObjectReader& r, CaseSpec& c, std::vector<std::pair<std::stri
     if (auto x = s.integer("max_steps", false, 1, 1000000000L)) c.solver.max_steps = *x;
     if (auto x = s.number("max_step_s", false, 0.0, 1e6)) c.solver.max_step = *x;
     if (auto x = s.number("initial_step_s", false, 0.0, 1e6)) c.solver.initial_step = *x;
+    // bdf_krylov's GMRES subspace dimension (core/cvode_integrator.h; ignored by the other methods)
+    if (auto x = s.integer("krylov_max_dim", false, 1, 1000)) c.solver.krylov_max_dim = static_cast<int>(*x);
     if (auto x = s.number("baumgarte_alpha", false, 0.0, 1e6)) c.baumgarte_alpha = *x;
     if (auto x = s.number("baumgarte_beta", false, 0.0, 1e6)) c.baumgarte_beta = *x;
     if (auto x = s.number("euler_stabilization_per_s", false, 0.0, 1e6)) c.euler_stabilization = *x;

@@ -185,9 +185,9 @@ TEST(Forces, SpringMassOscillatorHasItsAnalyticPeriod) {
 }
 
 TEST(Integrators, EveryMethodGivesTheOscillatorsPeriod) {
-  // CVODE BDF and Adams, ARKODE's explicit tables (core/cvode_integrator.h), at rtol = atol = 1e-11
-  for (auto m : {core::Method::kBdf, core::Method::kAdams, core::Method::kErkDormandPrince, core::Method::kErkVerner,
-                 core::Method::kErkFehlberg}) {
+  // CVODE BDF (dense and matrix-free Krylov) and Adams, ARKODE's explicit tables
+  // (core/cvode_integrator.h), at rtol = atol = 1e-11
+  for (auto m : core::kMethods) {
     core::SolverSettings st;
     st.method = m;
     st.rtol = st.atol = 1e-11;
