@@ -85,7 +85,7 @@ TEST(BdfKrylov, ChainMatchesDenseBdfAndTheTightReference) {
               krylov.c.nfe_ls, krylov.c.nli, krylov.c.nlcf);
   // the free end swings about 1.5 m: both methods hold it to the order the tolerance allows, and the
   // Krylov solve costs no accuracy against the dense one (the same BDF, only the linear solves differ)
-  EXPECT_LT(e_krylov, 1e-7);
+  EXPECT_LT(e_krylov, 5e-8);
   EXPECT_LT(e_krylov, 10.0 * e_dense + 1e-9);
   // matrix-free: no Jacobian formed, the linear solver's RHS evaluations are its products
   EXPECT_EQ(krylov.c.nje, 0);
@@ -136,7 +136,7 @@ TEST_P(BdfKrylovCone, MatchesDenseBdfThroughTheContacts) {
               rk.counters.nfe, rk.counters.nfe_ls, rk.counters.nli, rk.counters.nlcf);
   EXPECT_GT(contacts, 0) << "the foot never reached the cone";
   // the stiff contacts are integrated as accurately as with the dense solver
-  EXPECT_LT(d, 1e-6);
+  EXPECT_LT(d, 1e-7);
   // and the energy balance closes as it does with the dense solver (tests/runner/rom_study_test.cpp)
   EXPECT_LE(worst_balance, 1e-7 * std::abs(e[0]));
   EXPECT_EQ(rk.counters.nje, 0);
