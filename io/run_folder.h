@@ -7,6 +7,7 @@
 #include <array>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -171,9 +172,21 @@ struct ModelJoint {
   std::vector<ModelAttachment> attachments;  // poses.csv <joint>.<name>.x..z
   std::vector<Visual> visuals;  // in the frame of its first point and first two axes
 };
+// a body-fixed point a force element acts at (model.json "forces"/i/"attachments"): a spring's
+// two ends, a body load's point; the renderer places it with its body's pose from poses.csv
+struct ModelForcePoint {
+  std::string name, body;  // "Pi", "block"
+  V3 local{};              // "local_m": in the body's frame (origin its centre of mass), m
+};
+struct ModelForce {
+  std::string name, type;  // name: the prefix of its time-series columns (the type when model.json names none)
+  std::vector<ModelForcePoint> points;  // empty for an element without points (gravity, a joint damper)
+  std::optional<V3> force;  // "force_N" of a body load: its force at factor 1, global
+};
 struct CaseModel {
   std::vector<ModelBody> bodies;
   std::vector<ModelJoint> joints;
+  std::vector<ModelForce> forces;  // model order
   std::string observe;
   nlohmann::json json;  // the whole file
   int body(const std::string& name) const;  // index or -1

@@ -148,6 +148,30 @@ CaseModel read_case_model(const fs::path& run_dir, const std::string& case_dir) 
       m.joints.push_back(jt);
     }
   }
+  if (j.contains("forces") && j["forces"].is_array()) {
+    for (size_t k = 0; k < j["forces"].size(); ++k) {
+      const json& f = j["forces"][k];
+      const std::string w = "/forces/" + std::to_string(k);
+      if (!f.is_object()) r.fail(w, "an object", f);
+      ModelForce fe;
+      fe.type = r.str(f, "type", w);
+      fe.name = f.contains("name") && f["name"].is_string() ? f["name"].get<std::string>() : "";
+      if (fe.name.empty()) fe.name = fe.type;  // the runner names its columns so (runner/model.cpp)
+      if (f.contains("attachments")) {
+        const json& a = f["attachments"];
+        if (!a.is_array()) r.fail(w + "/attachments", "an array", a);
+        for (size_t i = 0; i < a.size(); ++i) {
+          const std::string wa = w + "/attachments/" + std::to_string(i);
+          if (r.str(a[i], "kind", wa) != "point") continue;  // only points are drawn
+          ModelForcePoint pt{r.str(a[i], "name", wa), r.str(a[i], "body", wa), r.vec3(a[i].value("local_m", json()), wa + "/local_m")};
+          if (m.body(pt.body) < 0) r.fail(wa + "/body", "a body of the model", a[i]["body"]);
+          fe.points.push_back(pt);
+        }
+      }
+      if (fe.type == "body_load" && f.contains("force_N")) fe.force = r.vec3(f["force_N"], w + "/force_N");
+      m.forces.push_back(fe);
+    }
+  }
   if (j.contains("observe") && j["observe"].is_string()) m.observe = j["observe"].get<std::string>();
   return m;
 }

@@ -28,7 +28,7 @@ namespace {
 
 // the markers' colours (the legend names them)
 const Vec4 kFirstBody(0.95, 0.55, 0.10, 1), kOtherBody(0.55, 0.25, 0.80, 1), kLink(0.25, 0.25, 0.28, 1), kCom(0.10, 0.10, 0.10, 1),
-    kTrail(0.85, 0.1, 0.1, 1);
+    kTrail(0.85, 0.1, 0.1, 1), kNoSeries(0.5, 0.5, 0.5, 1);
 
 const Vec3 kPalette[] = {{0.35, 0.55, 0.85}, {0.85, 0.55, 0.30}, {0.45, 0.75, 0.45}, {0.75, 0.45, 0.70}, {0.80, 0.75, 0.35}};
 
@@ -109,6 +109,20 @@ CaseScene::CaseScene(MeshCache& meshes, const std::filesystem::path& run_dir, co
       throw ConfigError((run_dir / case_dir / rf::kModel).string() + ": joint " + model_.joints[static_cast<size_t>(-it.owner - 1)].name +
                         " has visuals but no point and two axes among its attachments");
   }
+  // the force elements drawn: two points a line between them (a spring), one point with a force
+  // direction an arrow (a body load); the rest (gravity, joint dampers, rotational springs) nothing
+  for (size_t k = 0; k < model_.forces.size(); ++k) {
+    const auto& fe = model_.forces[k];
+    ForceItem fi;
+    fi.element = k;
+    for (const auto& p : fe.points) fi.points.push_back({model_.body(p.body), v3(p.local)});
+    if (fe.points.size() == 2) {
+      force_items_.push_back(std::move(fi));
+    } else if (fe.points.size() == 1 && fe.force && v3(*fe.force).norm() > 0) {
+      fi.direction = v3(*fe.force).normalized();
+      force_items_.push_back(std::move(fi));
+    }
+  }
   observe_ = model_.body(model_.observe);
   if (observe_ < 0 && !model_.bodies.empty()) observe_ = 0;
   if (observe_ >= 0) track_ = poses_.body_track(observe_);
@@ -144,6 +158,12 @@ CaseScene::CaseScene(MeshCache& meshes, const std::filesystem::path& run_dir, co
           }
       for (const auto& q : pts) cloud_.push_back(M.topLeftCorner<3, 3>() * q + M.topRightCorner<3, 1>());
     }
+    for (size_t k = 0; k < force_items_.size(); ++k)
+      for (const Vec3& q : force_points(k, p)) {
+        bounds_.first = bounds_.first.cwiseMin(q);
+        bounds_.second = bounds_.second.cwiseMax(q);
+        if (sample) cloud_.push_back(q);
+      }
   }
   if (lowest_ > 1e299) lowest_ = bounds_.first.z() < 1e299 ? bounds_.first.z() : 0.0;
   // markers in proportion to the motion, unless the settings give their size
@@ -167,6 +187,20 @@ CaseScene::CaseScene(MeshCache& meshes, const std::filesystem::path& run_dir, co
         ts_lat_.push_back(row[static_cast<size_t>(cl)]);
         ts_lon_.push_back(row[static_cast<size_t>(cg)]);
       }
+    // each drawn force element's force: its output <element>.force_N (docs/LAYOUT.md "timeseries.csv")
+    bool any = false;
+    for (auto& fi : force_items_) {
+      const int c = t.column(model_.forces[fi.element].name + ".force_N");
+      if (ct < 0 || c < 0) continue;
+      for (const auto& row : t.rows) {
+        const double v = row[static_cast<size_t>(c)];
+        fi.force.push_back(v);
+        if (std::abs(v) > force_max_) force_max_ = std::abs(v);
+      }
+      any = true;
+    }
+    if (any)
+      for (const auto& row : t.rows) force_t_.push_back(row[static_cast<size_t>(ct)]);
   }
 }
 
@@ -331,6 +365,52 @@ void CaseScene::add_markers(Frame& f, const Pose& pose) const {
   for (const auto& b : pose.bodies) f.prims.push_back({Prim::Sphere, sphere_at(b.r, 1.25 * r), kCom, true});
 }
 
+std::vector<Vec3> CaseScene::force_points(size_t k, const Pose& pose) const {
+  std::vector<Vec3> out;
+  for (const auto& [b, local] : force_items_[k].points) {
+    const BodyPose& bp = pose.bodies[static_cast<size_t>(b)];
+    out.push_back(bp.r + euler_to_A(bp.p) * local);
+  }
+  return out;
+}
+
+double CaseScene::force_at(size_t k, double t) const {
+  const auto& f = force_items_[k].force;
+  if (f.empty()) return 0.0;
+  if (f.size() == 1 || t <= force_t_.front()) return f.front();
+  if (t >= force_t_.back()) return f.back();
+  const size_t hi = static_cast<size_t>(std::upper_bound(force_t_.begin(), force_t_.end(), t) - force_t_.begin());
+  const size_t lo = hi - 1;
+  const double w = (t - force_t_[lo]) / (force_t_[hi] - force_t_[lo]);
+  return (1 - w) * f[lo] + w * f[hi];
+}
+
+void CaseScene::add_forces(Frame& f, const Pose& pose, double t) const {
+  const double r = 0.6 * marker_;
+  for (size_t k = 0; k < force_items_.size(); ++k) {
+    const ForceItem& fi = force_items_[k];
+    const double force = force_at(k, t);
+    const Vec4 colour = fi.force.empty() ? kNoSeries : force_colour(force_max_ > 0 ? std::abs(force) / force_max_ : 0.0);
+    const std::vector<Vec3> x = force_points(k, pose);
+    if (fi.direction.isZero()) {  // a line between its two ends
+      if ((x[1] - x[0]).norm() > 1e-9) f.flat_prims.push_back({Prim::Cylinder, cylinder_between(x[0], x[1], r), colour, false});
+      continue;
+    }
+    // an arrow from the point along the force, 15 marker radii long at the case's largest |force|:
+    // a shaft and a head of stacked discs narrowing to its tip
+    if (fi.force.empty() || !(force_max_ > 0) || force == 0.0) continue;
+    const double len = 15.0 * marker_ * std::abs(force) / force_max_;
+    const Vec3 d = (force > 0 ? 1.0 : -1.0) * fi.direction, tip = x[0] + len * d;
+    const double head = std::min(4.0 * marker_, 0.5 * len);
+    f.flat_prims.push_back({Prim::Cylinder, cylinder_between(x[0], tip - head * d, r), colour, false});
+    const int steps = 6;
+    for (int i = 0; i < steps; ++i) {
+      const Vec3 a = tip - head * d + (head * i / steps) * d, b = a + (head / steps) * d;
+      f.flat_prims.push_back({Prim::Cylinder, cylinder_between(a, b, 3.0 * r * (steps - i) / steps), colour, false});
+    }
+  }
+}
+
 void CaseScene::add_trail(Frame& f, double t) const {
   if (track_.size() < 2) return;
   DrawLines trail;
@@ -368,6 +448,10 @@ void CaseScene::add_annotations(Frame& f, bool trail) const {
   if (axis_first || point_first) f.legend.push_back({what(axis_first, point_first) + " on body j", kFirstBody, Swatch::Bar});
   if (axis_other || point_other) f.legend.push_back({what(axis_other, point_other) + " on body i", kOtherBody, Swatch::Bar});
   if (link) f.legend.push_back({"link between joint points", kLink, Swatch::Bar});
+  bool series = false, unseries = false;
+  for (const auto& fi : force_items_) (fi.force.empty() ? unseries : series) = true;
+  if (series) f.legend.push_back({fmt("force magnitude, 0 to %.3g N", force_max_), force_colour(1.0), Swatch::Ramp});
+  if (unseries) f.legend.push_back({"force element (no force series)", kNoSeries, Swatch::Bar});
   if (!model_.bodies.empty()) f.legend.push_back({"centre of mass", kCom, Swatch::Dot});
   if (trail && track_.size() >= 2) f.legend.push_back({"trail of " + model_.bodies[static_cast<size_t>(observe_)].name + "'s centre of mass", kTrail, Swatch::Line});
 }
@@ -379,6 +463,7 @@ Frame CaseScene::frame(double t, const Camera& cam, bool overlay, bool trail) co
   add_static(f);
   add_visuals(f, pose, 0.0, nullptr);
   add_markers(f, pose);
+  add_forces(f, pose, t);
   if (trail) add_trail(f, t);
   if (overlay) {
     add_annotations(f, trail);
@@ -407,6 +492,7 @@ Frame CaseScene::strip(const std::vector<double>& times, const Camera& cam, bool
     add_visuals(f, poses_.at(times[k]), tint, &last);
   }
   add_markers(f, last);
+  add_forces(f, last, times.back());
   if (trail) add_trail(f, times.back());
   if (overlay) {
     add_annotations(f, trail);

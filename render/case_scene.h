@@ -83,6 +83,13 @@ class CaseScene {
   void add_item(Frame& f, const Item& it, const Mat4& G, const Vec4& colour) const;
   void add_visuals(Frame& f, const Pose& pose, double tint, const Pose* drawn) const;
   void add_markers(Frame& f, const Pose& pose) const;
+  // each force element with points (model.json "attachments"), coloured by its force at t on the
+  // ramp of force_colour up to the case's largest |force|: a spring as a thin cylinder between its
+  // two ends, a body load as an arrow from its point along its force, as long as that is large
+  void add_forces(Frame& f, const Pose& pose, double t) const;
+  // the world positions of a drawn force element's points at a pose
+  std::vector<Vec3> force_points(size_t k, const Pose& pose) const;
+  double force_at(size_t k, double t) const;  // its time series' force at t (linear between rows), N
   void add_static(Frame& f) const;
   void add_trail(Frame& f, double t) const;
   void add_annotations(Frame& f, bool trail) const;  // legend, scale bar, triad (as the settings say)
@@ -92,6 +99,16 @@ class CaseScene {
   Poses poses_;
   std::vector<Item> items_;
   std::vector<double> ts_t_, ts_lat_, ts_lon_;
+  // the force elements drawn (those with points): model.json's, with their <name>.force_N series
+  struct ForceItem {
+    size_t element = 0;                       // index in model_.forces
+    std::vector<std::pair<int, Vec3>> points;  // body index, point in its frame
+    std::vector<double> force;                // at force_t_ (empty: no series, drawn grey)
+    Vec3 direction = Vec3::Zero();            // a body load's force direction (unit, global); 0: a line
+  };
+  std::vector<ForceItem> force_items_;
+  std::vector<double> force_t_;
+  double force_max_ = 0;  // the largest |force| of the drawn elements over the case, N
   int observe_ = -1;
   std::vector<Vec3> track_;
   std::pair<Vec3, Vec3> bounds_;

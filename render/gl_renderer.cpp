@@ -291,6 +291,11 @@ Image Renderer::draw(const Frame& f) {
         set(p.model, p.colour, false);
         draw_geometry(p.prim == Prim::Sphere ? sphere_ : p.prim == Prim::Box ? box_ : cylinder_);
       }
+      for (const auto& p : f.flat_prims) {  // unlit: their pixels are their colour (force elements)
+        if (p.on_top != (pass == 1)) continue;
+        set(p.model, p.colour, true);
+        draw_geometry(p.prim == Prim::Sphere ? sphere_ : p.prim == Prim::Box ? box_ : cylinder_);
+      }
     }
   }
   gl_.BindVertexArray(0);

@@ -60,6 +60,10 @@ void draw_legend(ImDrawList* dl, ImFont* font, float size, const std::vector<Leg
     const float mid = y + 0.5f * row, x0 = a.x + pad;
     if (e.swatch == Swatch::Dot) dl->AddCircleFilled(ImVec2(x0 + 0.5f * sw, mid), 0.3f * size, c, 24);
     else if (e.swatch == Swatch::Line) dl->AddLine(ImVec2(x0, mid), ImVec2(x0 + sw, mid), c, std::max(2.0f, std::round(3.0f * scale)));
+    else if (e.swatch == Swatch::Ramp) {  // the force ramp's two ends, linear between them as force_colour is
+      const ImU32 lo = colour32(force_colour(0.0)), hi = colour32(force_colour(1.0));
+      dl->AddRectFilledMultiColor(ImVec2(x0, std::round(mid - 0.3f * size)), ImVec2(x0 + sw, std::round(mid + 0.3f * size)), lo, hi, hi, lo);
+    }
     else dl->AddRectFilled(ImVec2(x0, std::round(mid - 0.2f * size)), ImVec2(x0 + sw, std::round(mid + 0.2f * size)), c);
     dl->AddText(font, size, ImVec2(x0 + sw + pad, std::round(mid - 0.5f * size)), IM_COL32(20, 20, 20, 255), e.label.c_str());
     y += row;

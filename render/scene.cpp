@@ -225,6 +225,14 @@ std::string length_label(double m) {
   return buf;
 }
 
+Vec4 force_colour(double fraction) {
+  const double u = std::isnan(fraction) ? 0.0 : std::clamp(fraction, 0.0, 1.0);
+  const Vec3 low(0.0, 64.0 / 255.0, 1.0), high(1.0, 0.0, 0.0);
+  Vec4 c;
+  c << (1 - u) * low + u * high, 1.0;
+  return c;
+}
+
 Mat4 cylinder_between(const Vec3& a, const Vec3& b, double radius) {
   const Vec3 d = b - a;
   const double len = d.norm();

@@ -120,7 +120,8 @@ struct Text {
   Vec4 colour{0.08, 0.08, 0.08, 1};
 };
 // an entry of a frame's legend: a swatch of the colour drawn as what it shows, then its label
-enum class Swatch { Line, Bar, Dot };
+// Ramp: the force colour ramp (force_colour) from its 0 end to its 1 end, left to right
+enum class Swatch { Line, Bar, Dot, Ramp };
 struct LegendEntry {
   std::string label;
   Vec4 colour;
@@ -132,6 +133,7 @@ struct Frame {
   std::vector<DrawMesh> meshes;
   std::vector<DrawPrim> prims;
   std::vector<DrawLines> lines;
+  std::vector<DrawPrim> flat_prims;  // unlit (one flat colour), depth-tested, with prims: force elements
   std::vector<std::string> overlay;  // text lines in a box, top left (empty = no overlay)
   std::vector<Text> texts;           // text placed anywhere (a strip panel's time)
   std::vector<LegendEntry> legend;   // top right (empty = none)
@@ -145,6 +147,11 @@ struct Frame {
 double pixels_per_metre(const Camera& c, int height);
 double scale_bar_m(double px_per_m, double max_px);
 std::string length_label(double metres);
+
+// the colour of a force element drawn at a force of `fraction` of the case's largest |force|
+// (README "Renderer"): linear in RGB from blue (0, 64, 255)/255 at 0 (no force: a slack
+// spring) to red (255, 0, 0)/255 at 1, the fraction clamped to [0, 1] (NaN: 0)
+Vec4 force_colour(double fraction);
 
 Mat4 cylinder_between(const Vec3& a, const Vec3& b, double radius);
 Mat4 sphere_at(const Vec3& c, double radius);

@@ -193,6 +193,15 @@ std::optional<Model> build_model(const io::JsonDoc& doc, const json& model, Erro
       e->name = name;
       e->enabled = enabled;
       element_names[name] = 1;
+      // the body-fixed points it acts at (a spring's ends, a load's point), for drawing: each with
+      // its body and its coordinates in that body's frame (docs/LAYOUT.md "model.json")
+      if (const auto atts = e->attachments(); !atts.empty()) {
+        json ratt = json::array();
+        for (const auto& at : atts)
+          ratt.push_back({{"name", at.name}, {"body", bodies[static_cast<size_t>(at.body)].name},
+                          {"kind", at.axis ? "axis" : "point"}, {"local_m", vec_json(at.local)}});
+        rf["attachments"] = ratt;
+      }
       sys.add_force(std::move(e));
       rforces.push_back(rf);
     }

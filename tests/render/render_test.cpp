@@ -6,6 +6,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -1074,4 +1075,179 @@ TEST(Examples, EachRunsWithRenderingAndItsSilhouetteIsInFrame) {
     }
   }
   EXPECT_EQ(checked, 30);  // 2 + 2 + 2 framing cameras, 5 snapshots each
+}
+
+// ---- force elements -------------------------------------------------------------------------------
+
+namespace {
+
+// the force ramp's documented ends (README "Renderer"): blue (0, 64, 255) at no force, red
+// (255, 0, 0) at the case's largest |force|, linear in RGB between them
+std::array<double, 3> ramp_expected(double u) {
+  return {255.0 * u, 64.0 * (1 - u), 255.0 * (1 - u)};
+}
+bool near_colour(const uint8_t* q, const std::array<double, 3>& c, double tol) {
+  return std::abs(q[0] - c[0]) <= tol && std::abs(q[1] - c[1]) <= tol && std::abs(q[2] - c[2]) <= tol;
+}
+// rows of [x0, x1) x [y0, y1) holding the ramp: a pixel near the blue end, one near the red end at
+// least 10 px to its right, and every pixel between them near the linear ramp at its place
+int ramp_rows(const Image& img, int x0, int y0, int x1, int y1) {
+  int rows = 0;
+  for (int y = std::max(0, y0); y < std::min(img.height, y1); ++y) {
+    int xb = -1, xr = -1;
+    for (int x = std::max(0, x0); x < std::min(img.width, x1); ++x) {
+      if (xb < 0 && near_colour(pixel(img, x, y), ramp_expected(0.0), 16)) xb = x;
+      if (xb >= 0 && near_colour(pixel(img, x, y), ramp_expected(1.0), 16)) xr = x;
+    }
+    if (xb < 0 || xr < xb + 10) continue;
+    bool linear = true;
+    for (int x = xb; x <= xr && linear; ++x)
+      linear = near_colour(pixel(img, x, y), ramp_expected(static_cast<double>(x - xb) / (xr - xb)), 24);
+    rows += linear;
+  }
+  return rows;
+}
+
+// a 2-kg block on a prismatic joint along x and a linear spring of 50 N/m (rest length 0.5 m) from
+// a point 0.1 m above the block to a point 0.1 m above the ground's centre, released at x = 0.6 m:
+// f = 50 (x - 0.5) = 5 cos(5 t) N, +5 N at t = 0, 0 at the quarter period (0.314 s); a constant
+// load of 3 N down at a point 0.05 m below the block (the joint carries it); run by talus with a
+// fixed camera from -y; snapshots at 0, T/8 and T/4 (on the 1-ms report grid)
+constexpr double kSpringT8 = 0.157, kSpringT4 = 0.314;
+const Camera kSpringCamera{Vec3(0.3, -1.2, 0.1), Vec3(0.3, 0, 0.1), Vec3::UnitZ(), 30};
+
+const fs::path& spring_run() {
+  static const fs::path run = [] {
+    fs::path d = fs::current_path() / "render_test_output" / ("spring-" + std::to_string(::getpid()));
+    fs::remove_all(d);
+    fs::create_directories(d);
+    static const fs::path keep = d;
+    std::atexit([] { std::error_code ec; fs::remove_all(keep, ec); });
+    write_bytes(d / "spring_model.json", R"({"name": "block and spring", "gravity_m_s2": [0, 0, -9.81], "observe": "block",
+      "bodies": [{"name": "ground", "mass_kg": 1, "inertia_kg_m2": [0.0004, 0.0004, 0.0004], "position_m": [0, 0, 0], "euler_parameters": [1, 0, 0, 0]},
+                 {"name": "block", "mass_kg": 2, "inertia_kg_m2": [0.0008, 0.0008, 0.0008], "position_m": [0.6, 0, 0], "euler_parameters": [1, 0, 0, 0]}],
+      "joints": [{"name": "fix", "type": "ground_fixed", "body": "ground"},
+                 {"name": "slide", "type": "prismatic", "body_i": "block", "body_j": "ground", "point_m": [0.6, 0, 0], "axis": [1, 0, 0]}],
+      "forces": [{"type": "gravity"},
+                 {"name": "spring", "type": "spring_damper", "body_i": "block", "body_j": "ground", "point_i_m": [0.6, 0, 0.1],
+                  "point_j_m": [0, 0, 0.1], "law": "linear", "rest_length_m": 0.5, "stiffness_N_m": 50},
+                 {"name": "load", "type": "body_load", "body": "block", "force_N": [0, 0, -3], "point_m": [0.6, 0, -0.05]}]})");
+    write_bytes(d / "spring.json", R"({"name": "spring", "model": "spring_model.json",
+      "defaults": {"horizon_s": 0.4, "report_step_s": 0.001, "solver": {"rtol": 1e-10, "atol": 1e-10}},
+      "render": {"width": 640, "height": 360, "msaa": 4, "snapshot_times_s": [0.0, 0.157, 0.314], "strip": false, "video": false,
+                 "floor": false, "markers_m": 0.012,
+                 "cameras": [{"name": "side", "eye_m": [0.3, -1.2, 0.1], "target_m": [0.3, 0, 0.1]}]},
+      "cost": {"horizons_s": [0.4], "studies": []},
+      "studies": [{"id": "spring", "title": "a block on a spring", "cases": [{"id": "free", "label": "block on a spring"}]}]})");
+    const std::string cmd = std::string(TALUS_BINARY) + " run " + (d / "spring.json").string() + " --out " + (d / "run").string() +
+                            " --no-cost --log-level error";
+    EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
+    return d / "run";
+  }();
+  return run;
+}
+
+}  // namespace
+
+// the resolved model.json lists the spring's two points (body and point in its frame), and the run's
+// snapshots draw it as a line between them coloured by its force on the ramp: red at t = 0 (the
+// largest |force|, 5 N), blue at the quarter period (no force), the linear ramp between at T/8;
+// the legend shows the ramp, which a model without force elements does not
+TEST(Forces, ASpringIsALineBetweenItsEndsColouredByItsForce) {
+  const fs::path run = spring_run();
+  const auto model = io::run_folder::read_case_model(run, "spring/free");
+  ASSERT_EQ(model.forces.size(), 3u);
+  EXPECT_EQ(model.forces[0].name, "gravity");
+  EXPECT_TRUE(model.forces[0].points.empty());
+  const auto& spring = model.forces[1];
+  EXPECT_EQ(spring.name, "spring");
+  ASSERT_EQ(spring.points.size(), 2u);
+  EXPECT_EQ(spring.points[0].body, "block");
+  EXPECT_EQ(spring.points[1].body, "ground");
+  for (const auto& p : spring.points) {  // 0.1 m above each body's centre
+    EXPECT_NEAR(p.local[0], 0.0, 1e-12);
+    EXPECT_NEAR(p.local[2], 0.1, 1e-12);
+  }
+  const Poses poses(io::run_folder::read_poses(run, "spring/free", model), model);
+  const io::Table ts = io::run_folder::read_timeseries(run, "spring/free");
+  const int ct = ts.column("t"), cf = ts.column("spring.force_N");
+  ASSERT_GE(cf, 0) << "no spring.force_N column";
+  double fmax = 0;
+  for (const auto& row : ts.rows) fmax = std::max(fmax, std::abs(row[static_cast<size_t>(cf)]));
+  EXPECT_NEAR(fmax, 5.0, 1e-3);  // k times the amplitude of 0.1 m
+  auto force_at = [&](double t) {
+    for (const auto& row : ts.rows)
+      if (std::abs(row[static_cast<size_t>(ct)] - t) < 1e-9) return row[static_cast<size_t>(cf)];
+    ADD_FAILURE() << "no row at t = " << t;
+    return 0.0;
+  };
+  const int w = 640, h = 360;
+  std::vector<std::array<double, 3>> seen;
+  for (double t : {0.0, kSpringT8, kSpringT4}) {
+    char name[32];
+    std::snprintf(name, sizeof name, "side-t%.3f.png", t);
+    const Image img = read_png(run / "spring/free/frames" / name);
+    ASSERT_EQ(img.width, w);
+    const double u = std::abs(force_at(t)) / fmax;
+    const auto expected = ramp_expected(u);
+    const Pose pose = poses.at(t);
+    auto world = [&](const io::run_folder::ModelForcePoint& p) {
+      const BodyPose& b = pose.bodies[static_cast<size_t>(model.body(p.body))];
+      return Vec3(b.r + euler_to_A(b.p) * v3(p.local));
+    };
+    const Vec3 a = world(spring.points[0]), b = world(spring.points[1]);
+    EXPECT_NEAR(a.x() - b.x(), 0.5 + force_at(t) / 50.0, 1e-6) << "the spring's length is not its force's";
+    std::array<double, 3> mean{0, 0, 0};
+    int n = 0;
+    for (double s = 0.2; s <= 0.801; s += 0.05) {
+      const auto [x, y] = project(kSpringCamera, a + s * (b - a), w, h);
+      const uint8_t* q = pixel(img, x, y);
+      EXPECT_TRUE(near_colour(q, expected, 10)) << "t = " << t << " at " << s << " of the spring (" << x << ", " << y << "): ("
+                                                 << int(q[0]) << ", " << int(q[1]) << ", " << int(q[2]) << "), expected ("
+                                                 << expected[0] << ", " << expected[1] << ", " << expected[2] << ") for |f| = "
+                                                 << std::abs(force_at(t)) << " N";
+      for (int c = 0; c < 3; ++c) mean[static_cast<size_t>(c)] += q[c];
+      ++n;
+    }
+    for (auto& m : mean) m /= n;
+    // the load: an arrow down from its point, 15 marker radii (0.18 m) long at 5 N, so 0.108 m at
+    // 3 N, coloured 3/5 of the way along the ramp; nothing below its tip
+    const auto& load = model.forces[2];
+    ASSERT_EQ(load.points.size(), 1u);
+    const Vec3 p = world(load.points[0]);
+    EXPECT_NEAR(p.z(), -0.05, 1e-9);
+    for (double depth : {0.02, 0.04, 0.06}) {
+      const auto [x, y] = project(kSpringCamera, p - Vec3(0, 0, depth), w, h);
+      EXPECT_TRUE(near_colour(pixel(img, x, y), ramp_expected(3.0 / fmax), 10)) << "t = " << t << ": the load's arrow " << depth << " m below its point";
+    }
+    const auto [bx, by] = project(kSpringCamera, p - Vec3(0, 0, 0.14), w, h);
+    EXPECT_TRUE(white(img, bx, by)) << "t = " << t << ": the load's arrow reaches 0.14 m, longer than 3 N gives";
+    seen.push_back(mean);
+    // the legend (top right) holds the ramp
+    EXPECT_GE(ramp_rows(img, w / 2, 0, w, h / 3), 3) << "t = " << t << ": no force ramp in the legend";
+  }
+  EXPECT_GT(seen[0][0], 240);  // t = 0: the red end
+  EXPECT_LT(seen[0][2], 15);
+  EXPECT_LT(seen[2][0], 15);   // T/4: the blue end
+  EXPECT_GT(seen[2][2], 240);
+  EXPECT_GT(seen[1][0], seen[2][0] + 100);  // T/8 between them
+  EXPECT_LT(seen[1][0], seen[0][0] - 40);
+  // a model without force elements draws no ramp
+  const Image none = reference_frame(osmesa(), "sagittal");
+  EXPECT_EQ(ramp_rows(none, none.width / 2, 0, none.width, none.height / 3), 0);
+  EXPECT_EQ(count_colour(none, 0, 0, none.width, none.height, 0, 64, 255, 16), 0);
+}
+
+// the ramp's ends and its clamping, as README "Renderer" documents them
+TEST(Forces, TheRampRunsFromBlueAtNoForceToRedAtTheLargest) {
+  auto bytes = [](double u) {
+    const Vec4 c = force_colour(u);
+    return std::array<long, 4>{std::lround(255 * c[0]), std::lround(255 * c[1]), std::lround(255 * c[2]), std::lround(255 * c[3])};
+  };
+  EXPECT_EQ(bytes(0.0), (std::array<long, 4>{0, 64, 255, 255}));
+  EXPECT_EQ(bytes(1.0), (std::array<long, 4>{255, 0, 0, 255}));
+  EXPECT_EQ(bytes(-2.0), bytes(0.0));
+  EXPECT_EQ(bytes(7.0), bytes(1.0));
+  EXPECT_EQ(bytes(std::nan("")), bytes(0.0));
+  EXPECT_EQ(bytes(0.5), (std::array<long, 4>{128, 32, 128, 255}));
 }
