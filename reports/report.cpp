@@ -580,7 +580,7 @@ void model_data(const RunData& run, mu::data& root) {
         } else {
           std::string params;
           for (auto p = f.begin(); p != f.end(); ++p)
-            if (p.key() != "type" && p.key() != "enabled")
+            if (p.key() != "type" && p.key() != "enabled" && p.key() != "attachments")  // attachments: derived, for drawing
               params += (params.empty() ? "" : "; ") + p.key() + " = " + value_text(p.value());
           if (!params.empty()) it.set("params", params);
         }
