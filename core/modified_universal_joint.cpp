@@ -31,14 +31,19 @@ void ModifiedUniversalJoint::jacobian(const State& s, Eigen::Ref<Eigen::MatrixXd
   const Vec3 sPi = bi.A * g_.sPi, sPj = bj.A * g_.sPj;
   const Vec3 d = bj.r + sPj - bi.r - sPi;
   const MovingVector si(bi, g_.si), sj(bj, g_.sj);
-  // D_d = [-I, s̃_i^P, I, -s̃_j^P] so that ḋ = D_d v
-  Eigen::Matrix<double, 3, Eigen::Dynamic> Dd = Eigen::Matrix<double, 3, Eigen::Dynamic>::Zero(3, out.cols());
-  point_jacobian(g_.i, sPi, g_.j, sPj, Dd);
-  out.row(0) += (d.transpose() / l_) * Dd;                              // row 1: 2dᵀ D_d / 2l
+  // D_d = [-I, s̃_i^P, I, -s̃_j^P] so that ḋ = D_d v; aᵀ D_d added into a row, block by block
+  const Mat3 Si = skew(sPi), Sj = skew(sPj);
+  auto add_dd = [&](int row, const Vec3& a) {
+    out.block<1, 3>(row, col_r(g_.i)) -= a.transpose();
+    out.block<1, 3>(row, col_w(g_.i)) += a.transpose() * Si;
+    out.block<1, 3>(row, col_r(g_.j)) += a.transpose();
+    out.block<1, 3>(row, col_w(g_.j)) -= a.transpose() * Sj;
+  };
+  add_dd(0, d / l_);                                                    // row 1: 2dᵀ D_d / 2l
   dot_jacobian(g_.i, si, g_.j, sj, out, 1);                         // row 2
-  out.row(2) += si.a.transpose() * Dd;                                  // row 3: s_iᵀ D_d - dᵀ s̃_i ω_i
+  add_dd(2, si.a);                                                      // row 3: s_iᵀ D_d - dᵀ s̃_i ω_i
   out.block<1, 3>(2, col_w(g_.i)) += si.a.cross(d).transpose();
-  out.row(3) += sj.a.transpose() * Dd;                                  // row 4: s_jᵀ D_d - dᵀ s̃_j ω_j
+  add_dd(3, sj.a);                                                      // row 4: s_jᵀ D_d - dᵀ s̃_j ω_j
   out.block<1, 3>(3, col_w(g_.j)) += sj.a.cross(d).transpose();
 }
 

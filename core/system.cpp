@@ -1,16 +1,20 @@
 #include "core/system.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <utility>
 
 namespace talus::core {
 
 int System::add_body(Body b) {
+  pattern_nc_ = -1;
   bodies_.push_back(std::move(b));
   return nb() - 1;
 }
 
 void System::add_constraint(std::unique_ptr<Constraint> c) {
+  pattern_nc_ = -1;
   rows_.push_back(nc_);
   nc_ += c->rows();
   rheonomic_ |= c->rheonomic();
@@ -88,6 +92,71 @@ void System::applied_forces(const State& s, Eigen::VectorXd& g) const {
   }
 }
 
+namespace {
+
+// S = L Lᵀ in place on the lower triangle of the column-major A (right-looking: each column scaled,
+// then subtracted from the trailing columns, the inner loops running down contiguous columns);
+// false at the first pivot that is not positive. lmin, lmax: the extremes of L's diagonal.
+bool cholesky_in_place(Eigen::MatrixXd& A, double& lmin, double& lmax) {
+  const int n = static_cast<int>(A.rows());
+  double* a = A.data();
+  for (int j = 0; j < n; ++j) {
+    double* cj = a + static_cast<ptrdiff_t>(j) * n;
+    const double d = cj[j];
+    if (!(d > 0.0)) return false;
+    const double l = std::sqrt(d);
+    cj[j] = l;
+    if (j == 0) lmin = lmax = l;
+    lmin = std::min(lmin, l);
+    lmax = std::max(lmax, l);
+    for (int i = j + 1; i < n; ++i) cj[i] /= l;
+    for (int c = j + 1; c < n; ++c) {
+      const double f = cj[c];
+      double* cc = a + static_cast<ptrdiff_t>(c) * n;
+      for (int i = c; i < n; ++i) cc[i] -= f * cj[i];
+    }
+  }
+  return true;
+}
+
+// x := (L Lᵀ)⁻¹ x with L the lower triangle of the column-major L
+void cholesky_solve(const Eigen::MatrixXd& L, Eigen::VectorXd& x) {
+  const int n = static_cast<int>(L.rows());
+  const double* a = L.data();
+  double* y = x.data();
+  for (int j = 0; j < n; ++j) {  // L z = x, column by column
+    const double* cj = a + static_cast<ptrdiff_t>(j) * n;
+    y[j] /= cj[j];
+    const double yj = y[j];
+    for (int i = j + 1; i < n; ++i) y[i] -= cj[i] * yj;
+  }
+  for (int j = n - 1; j >= 0; --j) {  // Lᵀ x = z, a dot product down each column
+    const double* cj = a + static_cast<ptrdiff_t>(j) * n;
+    double sum = y[j];
+    for (int i = j + 1; i < n; ++i) sum -= cj[i] * y[i];
+    y[j] = sum / cj[j];
+  }
+}
+
+}  // namespace
+
+void System::build_pattern() {
+  body_rows_.assign(static_cast<size_t>(nb()), {});
+  for (size_t c = 0; c < constraints_.size(); ++c) {
+    std::vector<int> bs = constraints_[c]->bodies();
+    std::sort(bs.begin(), bs.end());
+    bs.erase(std::unique(bs.begin(), bs.end()), bs.end());
+    for (int b : bs) {
+      if (b < 0 || b >= nb()) continue;
+      for (int r = 0; r < constraints_[c]->rows(); ++r) body_rows_[static_cast<size_t>(b)].push_back(rows_[c] + r);
+    }
+  }
+  for (auto& rows : body_rows_) std::sort(rows.begin(), rows.end());
+  // the entries of M⁻¹ Dᵀ outside these blocks stay zero: written once here
+  minv_Dt_.setZero(nv(), nc_);
+  pattern_nc_ = nc_;
+}
+
 SolveStatus System::accelerations(const State& s, Eigen::VectorXd& vdot, Eigen::VectorXd& lambda) {
   assemble(s, phi_, D_, gamma_);
   applied_forces(s, g_);
@@ -97,12 +166,11 @@ SolveStatus System::accelerations(const State& s, Eigen::VectorXd& vdot, Eigen::
     v_.segment<3>(6 * k) = s[k].rd;
     v_.segment<3>(6 * k + 3) = s[k].w;
   }
-  // M⁻¹ block by block: (1/m) I and J⁻¹ = A J'⁻¹ Aᵀ, applied to g and (dense) to Dᵀ
+  // M⁻¹ block by block: (1/m) I and J⁻¹ = A J'⁻¹ Aᵀ
   const bool sparse = sparse_schur() && nc_ > 0;
   minv_g_.resize(n);
   inv_mass_.resize(static_cast<size_t>(nb()));
   Jinv_.resize(static_cast<size_t>(nb()));
-  if (!sparse) minv_Dt_.resize(n, nc_);
   for (int k = 0; k < nb(); ++k) {
     const Body& b = bodies_[static_cast<size_t>(k)];
     const Mat3& A = s[k].A;
@@ -111,9 +179,6 @@ SolveStatus System::accelerations(const State& s, Eigen::VectorXd& vdot, Eigen::
     Jinv_[static_cast<size_t>(k)] = Jinv;
     minv_g_.segment<3>(6 * k) = g_.segment<3>(6 * k) / b.mass;
     minv_g_.segment<3>(6 * k + 3) = Jinv * g_.segment<3>(6 * k + 3);
-    if (nc_ == 0 || sparse) continue;  // no constraint rows: Eigen's product of empty blocks is undefined behaviour
-    minv_Dt_.middleRows<3>(6 * k) = D_.middleCols<3>(6 * k).transpose() / b.mass;
-    minv_Dt_.middleRows<3>(6 * k + 3).noalias() = Jinv * D_.middleCols<3>(6 * k + 3).transpose();
   }
   if (nc_ == 0) {  // free bodies: no multipliers, and no pivots to compare
     last_rcond_ = 1.0;
@@ -137,40 +202,81 @@ SolveStatus System::accelerations(const State& s, Eigen::VectorXd& vdot, Eigen::
     stabilized_rhs(s, Dx_, Dv_);
     return accelerations_sparse(vdot, lambda);
   }
-  // right-hand side of the acceleration equations with Baumgarte stabilization
-  rhs_.resize(nc_);
-  rhs_.noalias() = D_ * minv_g_;
-  rhs_ -= gamma_;
-  rhs_.noalias() += 2.0 * alpha_ * (D_ * v_);
-  if (rheonomic_) {  // Φ̇ = D v + Φ_t
-    phi_t(s, phit_);
-    rhs_ += 2.0 * alpha_ * phit_;
+  // the dense path, body by body: a body's six columns of D are non-zero only in the rows of the
+  // equations that join it (body_rows_), so W = M⁻¹ Dᵀ, D M⁻¹ g, D v and the lower triangle of
+  // S = D W = Σ_k D_k M_k⁻¹ D_kᵀ are sums over those blocks (docs/equations.md, "Cost of an evaluation")
+  if (pattern_nc_ != nc_) build_pattern();
+  Dx_.setZero(nc_);
+  Dv_.setZero(nc_);
+  S_.setZero(nc_, nc_);
+  const double* D = D_.data();
+  const ptrdiff_t ld = nc_;  // D is column-major: D(i, c) = D[i + c ld]
+  for (int k = 0; k < nb(); ++k) {
+    const std::vector<int>& R = body_rows_[static_cast<size_t>(k)];
+    if (R.empty()) continue;
+    const double m = bodies_[static_cast<size_t>(k)].mass;
+    const Mat3& Jinv = Jinv_[static_cast<size_t>(k)];
+    const double* Dk = D + 6 * k * ld;  // column 6k
+    const double* xg = minv_g_.data() + 6 * k;
+    const double* xv = v_.data() + 6 * k;
+    for (int i : R) {
+      double* w = minv_Dt_.data() + static_cast<ptrdiff_t>(i) * n + 6 * k;  // W(6k.., i)
+      double dr[6];
+      for (int a = 0; a < 6; ++a) dr[a] = Dk[i + a * ld];
+      for (int a = 0; a < 3; ++a) w[a] = dr[a] / m;
+      for (int a = 0; a < 3; ++a) w[3 + a] = Jinv(a, 0) * dr[3] + Jinv(a, 1) * dr[4] + Jinv(a, 2) * dr[5];
+      double sg = 0.0, sv = 0.0;
+      for (int a = 0; a < 6; ++a) {
+        sg += dr[a] * xg[a];
+        sv += dr[a] * xv[a];
+      }
+      Dx_(i) += sg;
+      Dv_(i) += sv;
+    }
+    // S(i, j) += D(i, 6k..) W(6k.., j) for j <= i
+    for (size_t p = 0; p < R.size(); ++p) {
+      const int i = R[p];
+      double dr[6];
+      for (int a = 0; a < 6; ++a) dr[a] = Dk[i + a * ld];
+      double* Si = S_.data() + i;  // S(i, j) = Si[j ld]
+      for (size_t q = 0; q <= p; ++q) {
+        const int j = R[q];
+        const double* w = minv_Dt_.data() + static_cast<ptrdiff_t>(j) * n + 6 * k;
+        double sum = 0.0;
+        for (int a = 0; a < 6; ++a) sum += dr[a] * w[a];
+        Si[j * ld] += sum;
+      }
+    }
   }
-  rhs_ += beta_ * beta_ * phi_;
-  // Schur complement S = D M⁻¹ Dᵀ (small: a coefficient-wise product beats a blocked GEMM here)
-  S_.resize(nc_, nc_);
-  S_.noalias() = D_.lazyProduct(minv_Dt_);
+  stabilized_rhs(s, Dx_, Dv_);
   // independent equations, the common case: Cholesky, accepted where its pivots (the squares of
   // L's diagonal) stay above rcond × the largest; otherwise the rank-revealing pivoted solve
-  llt_.compute(S_);
-  if (llt_.info() == Eigen::Success) {
-    const auto Ld = llt_.matrixLLT().diagonal();
-    const double ratio = Ld.minCoeff() / Ld.maxCoeff();
+  L_ = S_;
+  double lmin = 0.0, lmax = 0.0;
+  bool solved = false;
+  if (cholesky_in_place(L_, lmin, lmax)) {
+    const double ratio = lmin / lmax;
     if (ratio * ratio > rcond_min_) {
       last_rcond_ = ratio * ratio;
       last_rank_ = nc_;
       lambda = rhs_;
-      llt_.solveInPlace(lambda);
-      vdot = minv_g_;
-      vdot.noalias() -= minv_Dt_ * lambda;
-      return lambda.allFinite() ? SolveStatus::kOk : SolveStatus::kSingular;
+      cholesky_solve(L_, lambda);
+      solved = true;
     }
   }
-  solve_multipliers(lambda);
+  if (!solved) {
+    S_.triangularView<Eigen::StrictlyUpper>() = S_.transpose();  // the pivoted solve swaps whole rows and columns
+    solve_multipliers(lambda);
+  }
   if (!lambda.allFinite()) return SolveStatus::kSingular;
-  // v̇ = M⁻¹ (g - Dᵀ λ)
+  // v̇ = M⁻¹ (g - Dᵀ λ) = M⁻¹ g - W λ, over the same blocks
   vdot = minv_g_;
-  vdot.noalias() -= minv_Dt_ * lambda;
+  for (int k = 0; k < nb(); ++k)
+    for (int i : body_rows_[static_cast<size_t>(k)]) {
+      const double* w = minv_Dt_.data() + static_cast<ptrdiff_t>(i) * n + 6 * k;
+      const double li = lambda(i);
+      for (int a = 0; a < 6; ++a) vdot(6 * k + a) -= w[a] * li;
+    }
   return SolveStatus::kOk;
 }
 

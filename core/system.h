@@ -2,7 +2,9 @@
 // The System hands each constraint its rows, assembles M, D, γ and g, and solves Eq. (1):
 //   [M Dᵀ; D 0] (v̇, λ) = (g, γ - 2αΦ̇ - β²Φ)
 // M is block diagonal (m_k I, J_k = A_k J'_k A_kᵀ), so the solve goes through the Schur complement
-// S = D M⁻¹ Dᵀ: by Cholesky where its pivots stay well apart, otherwise by a Cholesky with
+// S = D M⁻¹ Dᵀ, formed body by body over the equations that join each body (a constraint's rows of
+// D vanish outside the columns of Constraint::bodies(); docs/equations.md, "Cost of an evaluation"):
+// by Cholesky where its pivots stay well apart, otherwise by a Cholesky with
 // diagonal pivoting that reveals its rank (docs/equations.md,
 // "Redundant constraints"): equations whose pivots fall below the rank threshold are dependent on
 // the others (redundant joints of a closed loop, or a singular position), the accelerations are
@@ -97,6 +99,7 @@ class System {
   void solve_multipliers(Eigen::VectorXd& lambda);  // S λ = rhs_ by pivoted Cholesky, minimum norm
   SolveStatus accelerations_sparse(Eigen::VectorXd& vdot, Eigen::VectorXd& lambda);
   void stabilized_rhs(const State& s, const Eigen::VectorXd& Dminv_g, const Eigen::VectorXd& Dv);
+  void build_pattern();  // body_rows_ from the constraints' bodies
   std::vector<Body> bodies_;
   std::vector<std::unique_ptr<Constraint>> constraints_;
   std::vector<std::unique_ptr<ForceElement>> forces_;
@@ -109,10 +112,12 @@ class System {
   int last_rank_ = 0;
   // scratch (one System per case; not shared between threads)
   Eigen::VectorXd phi_, gamma_, g_, rhs_, minv_g_, v_, phit_;
-  Eigen::MatrixXd D_, minv_Dt_, S_, null_;
+  Eigen::MatrixXd D_, minv_Dt_, S_, L_, null_;
   Eigen::VectorXd mu_;
   std::vector<int> perm_;
-  Eigen::LLT<Eigen::MatrixXd> llt_;
+  // the rows of D with non-zero entries in each body's columns (ascending), for nc_ equations
+  std::vector<std::vector<int>> body_rows_;
+  int pattern_nc_ = -1;
   SchurSolver schur_mode_ = SchurSolver::kAuto;
   SparseSchur schur_;
   std::vector<double> inv_mass_;

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <chrono>
 #include <cmath>
+#include <cstddef>
 #include <numbers>
 #include <optional>
 
@@ -94,6 +95,16 @@ CaseResult run_case(const CaseSpec& spec, const io::JsonDoc& model_doc, bool out
         attachments.push_back(a);
         for (const char* x : {".x", ".y", ".z"}) attachment_cols.push_back(c->name + "." + a.name + x);
       }
+    // the number of outputs of each joint and force element, and each element's work slot (asked once)
+    std::vector<size_t> joint_outputs, force_outputs;
+    std::vector<int> force_slots;
+    for (const auto& j : sys.constraints()) joint_outputs.push_back(j->output_names().size());
+    for (size_t f = 0; f < sys.forces().size(); ++f) {
+      force_outputs.push_back(sys.forces()[f]->output_names().size());
+      force_slots.push_back(sys.work_slot(f));
+    }
+    std::string line;                // one row of timeseries.csv, without its newline
+    std::vector<size_t> field(cols.size() + 1);  // where each value's text starts in it (and its end)
     core::State s;
     double e0_total = 0.0, e0_mech = 0.0, max_balance = 0.0, energy_scale = 0.0;
 
@@ -131,27 +142,37 @@ CaseResult run_case(const CaseSpec& spec, const io::JsonDoc& model_doc, bool out
                              kin + pot, kin, pot, sto, balance, cn, euler_dev};
       size_t c = 0;
       for (double v : head) vals[c++] = v;
-      for (const auto& j : sys.constraints()) {
-        j->outputs(s, vals.data() + c);
-        c += j->output_names().size();
+      for (size_t j = 0; j < sys.constraints().size(); ++j) {
+        sys.constraints()[j]->outputs(s, vals.data() + c);
+        c += joint_outputs[j];
       }
       for (size_t f = 0; f < sys.forces().size(); ++f) {
-        const auto& e = sys.forces()[f];
-        const int slot = sys.work_slot(f);
-        e->outputs(s, slot >= 0 ? y[nq + sys.nv() + slot] : 0.0, vals.data() + c);
-        c += e->output_names().size();
+        const int slot = force_slots[f];
+        sys.forces()[f]->outputs(s, slot >= 0 ? y[nq + sys.nv() + slot] : 0.0, vals.data() + c);
+        c += force_outputs[f];
       }
       if (table) table->rows.push_back(vals);
       if (!text) return;
+      // each value formatted once: the .csv row, the .sto row (the same texts, tab-separated; angles
+      // are already in degrees) and the .mot row (the coordinates' texts) are cut from it
+      line.clear();
       for (size_t k = 0; k < cols.size(); ++k) {
-        if (k) { res.timeseries_csv += ','; res.timeseries_sto += '\t'; }
-        put(res.timeseries_csv, vals[k]);
-        put(res.timeseries_sto, vals[k]);  // angles are already in degrees
+        if (k) line += ',';
+        field[k] = line.size();
+        put(line, vals[k]);
       }
+      field[cols.size()] = line.size() + 1;
+      res.timeseries_csv += line;
       res.timeseries_csv += '\n';
+      const size_t at = res.timeseries_sto.size();
+      res.timeseries_sto += line;
+      std::replace(res.timeseries_sto.begin() + static_cast<std::ptrdiff_t>(at), res.timeseries_sto.end(), ',', '\t');
       res.timeseries_sto += '\n';
-      put(res.coordinates_mot, t);
-      for (const auto& [k, name] : coords) { res.coordinates_mot += '\t'; put(res.coordinates_mot, vals[k]); }
+      res.coordinates_mot.append(line, 0, field[1] - 1);  // t
+      for (const auto& [k, name] : coords) {
+        res.coordinates_mot += '\t';
+        res.coordinates_mot.append(line, field[k], field[k + 1] - 1 - field[k]);
+      }
       res.coordinates_mot += '\n';
       put(res.poses_csv, t);
       for (int k = 0; k < sys.nb(); ++k) {
@@ -182,6 +203,7 @@ CaseResult run_case(const CaseSpec& spec, const io::JsonDoc& model_doc, bool out
     if (outputs) {
       // reporting instants t_k = k h, computed from k (no accumulated rounding); the last is the horizon
       const long steps = std::lround(std::ceil(horizon_s / spec.report_step_s - 1e-9));
+      if (table) table->rows.reserve(static_cast<size_t>(steps) + 1);
       if (text) {  // room for every row at once: no regrowth copying megabytes (pages never written are never mapped)
         const size_t rows = static_cast<size_t>(steps) + 2, width = 25;  // a number in its shortest form and its separator
         res.timeseries_csv.reserve(rows * cols.size() * width);

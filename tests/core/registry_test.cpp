@@ -7,6 +7,7 @@
 //     lie in it and, with the motions every joint allows, span it;
 //   - "frame": "body" gives the same resolved joint as global coordinates.
 // The JSON Schema of the model format is generated from the registries and committed.
+#include <algorithm>
 #include <fstream>
 #include <random>
 #include <sstream>
@@ -105,6 +106,47 @@ TEST(Registry, JointDerivativesMatchFiniteDifferences) {
       c.jacobian(sm, Dm);
       const Eigen::VectorXd fd_gamma = -(Dp * v + pt_p - Dm * v - pt_m) / (2.0 * kStep);
       EXPECT_LE((gamma - fd_gamma).norm(), kTolGamma * std::max(1.0, gamma.norm())) << t.name << " trial " << trial;
+    }
+  }
+}
+
+// System::accelerations forms D M⁻¹ Dᵀ body by body over the equations that join each body, so
+// a joint's rows of D must vanish in the columns of every body its bodies() does not list: with a
+// third body "c" that no joint names, at random states (and the other body too where the joint
+// names one body only)
+TEST(Registry, JacobianVanishesOutsideTheJointsBodies) {
+  for (const auto& t : runner::joint_types()) {
+    json m = normalized_bodies(two_body_model());
+    m["bodies"].push_back({{"name", "c"}, {"mass_kg", 1.5}, {"inertia_kg_m2", {0.2, 0.1, 0.3}}, {"position_m", {0.3, 0.1, -0.2}},
+                           {"euler_parameters", {1.0, 0.0, 0.0, 0.0}}});
+    json j = t.example;
+    j["name"] = "j";
+    j["type"] = t.name;
+    m["joints"].push_back(j);
+    std::string msg;
+    auto built = build(m, &msg);
+    ASSERT_TRUE(built.has_value()) << t.name << ": " << msg;
+    const core::System& sys = *built->system;
+    const core::Constraint& c = *sys.constraints()[0];
+    const std::vector<int> joined = c.bodies();
+    for (int b : joined) {
+      EXPECT_GE(b, 0) << t.name;
+      EXPECT_LT(b, sys.nb()) << t.name;
+    }
+    EXPECT_EQ(std::count(joined.begin(), joined.end(), 2), 0) << t.name << " names the body no joint joins";
+    std::mt19937 rng(11);
+    for (int trial = 0; trial < 10; ++trial) {
+      Eigen::VectorXd q, v;
+      random_coordinates(sys.nb(), rng, q, v);
+      core::State s;
+      core::make_state(sys.nb(), q.data(), v.data(), 0.0, s);
+      Eigen::MatrixXd D = Eigen::MatrixXd::Zero(c.rows(), sys.nv());
+      c.jacobian(s, D);
+      for (int b = 0; b < sys.nb(); ++b) {
+        if (std::find(joined.begin(), joined.end(), b) != joined.end()) continue;
+        EXPECT_EQ(D.middleCols<6>(6 * b).cwiseAbs().maxCoeff(), 0.0) << t.name << " writes the columns of body " << b;
+      }
+      EXPECT_GT(D.cwiseAbs().maxCoeff(), 0.0) << t.name;  // it writes something at all
     }
   }
 }

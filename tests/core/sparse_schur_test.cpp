@@ -111,6 +111,47 @@ TEST(SparseSchur, ChainAgreesWithTheDenseSolve) {
   }
 }
 
+// the dense path of a small system (body by body over the equations that join each body, its own
+// Cholesky) against the whole equations of motion solved at once, [M Dᵀ; D 0] (v̇, λ) =
+// (g, γ - 2α D v - β² Φ), by a full-pivoting LU: at random states of a short chain
+TEST(SparseSchur, SmallDenseSolveMatchesTheFullEquations) {
+  runner::Model m = load(chain(4));
+  core::System& sys = *m.system;
+  ASSERT_LT(sys.nc(), core::kSparseMinRows);
+  EXPECT_FALSE(sys.sparse_schur());
+  const double alpha = 3.0, beta = 7.0;
+  sys.set_baumgarte(alpha, beta);
+  std::mt19937 rng(3);
+  for (int trial = 0; trial < 5; ++trial) {
+    Eigen::VectorXd q, v;
+    random_coordinates(sys.nb(), rng, q, v);
+    core::State s;
+    core::make_state(sys.nb(), q.data(), v.data(), 0.0, s);
+    Eigen::VectorXd vdot, lambda;
+    ASSERT_EQ(sys.accelerations(s, vdot, lambda), core::SolveStatus::kOk);
+    EXPECT_EQ(sys.last_rank(), sys.nc());
+    Eigen::VectorXd phi, gamma, g;
+    Eigen::MatrixXd D;
+    sys.assemble(s, phi, D, gamma);
+    sys.applied_forces(s, g);
+    const int nv = sys.nv(), nc = sys.nc();
+    Eigen::MatrixXd K = Eigen::MatrixXd::Zero(nv + nc, nv + nc);
+    for (int k = 0; k < sys.nb(); ++k) {
+      const core::Body& b = sys.bodies()[static_cast<size_t>(k)];
+      K.block<3, 3>(6 * k, 6 * k) = b.mass * Mat3::Identity();
+      K.block<3, 3>(6 * k + 3, 6 * k + 3) = s[k].A * b.inertia.asDiagonal() * s[k].A.transpose();
+    }
+    K.topRightCorner(nv, nc) = D.transpose();
+    K.bottomLeftCorner(nc, nv) = D;
+    Eigen::VectorXd rhs(nv + nc);
+    rhs.head(nv) = g;
+    rhs.tail(nc) = gamma - 2.0 * alpha * (D * v) - beta * beta * phi;
+    const Eigen::VectorXd x = K.fullPivLu().solve(rhs);
+    EXPECT_LE((vdot - x.head(nv)).cwiseAbs().maxCoeff(), 1e-9 * x.head(nv).cwiseAbs().maxCoeff()) << trial;
+    EXPECT_LE((lambda - x.tail(nc)).cwiseAbs().maxCoeff(), 1e-9 * x.tail(nc).cwiseAbs().maxCoeff()) << trial;
+  }
+}
+
 TEST(SparseSchur, RedundantLoopFallsBackToTheRankRevealingSolve) {
   runner::Model m = load(four_bar());
   core::System& sys = *m.system;
