@@ -23,6 +23,20 @@ void put(std::string& out, double v) {
   out.append(buf, r.ptr);
 }
 
+// the headers of timeseries.sto and coordinates.mot (OpenSim's storage format) for `rows` rows
+std::string sto_header(long rows, const std::vector<std::string>& cols) {
+  std::string sto = "timeseries\nversion=1\nnRows=" + std::to_string(rows) + "\nnColumns=" + std::to_string(cols.size()) +
+                    "\ninDegrees=yes\nendheader\ntime";
+  for (size_t c = 1; c < cols.size(); ++c) sto += "\t" + cols[c];
+  return sto + "\n";
+}
+std::string mot_header(long rows, const std::vector<std::pair<size_t, std::string>>& coords) {
+  std::string mot = "coordinates\nversion=1\nnRows=" + std::to_string(rows) + "\nnColumns=" + std::to_string(coords.size() + 1) +
+                    "\ninDegrees=yes\nendheader\ntime";
+  for (const auto& [k, name] : coords) mot += "\t" + name;
+  return mot + "\n";
+}
+
 }  // namespace
 
 std::vector<std::string> timeseries_columns(const core::System& sys) {
@@ -79,6 +93,8 @@ CaseResult run_case(const CaseSpec& spec, const io::JsonDoc& model_doc, bool out
     return res;
   }
   std::optional<core::CvodeIntegrator> integ;
+  size_t sto_header_size = 0, mot_header_size = 0;  // the headers written ahead of the rows, for planned_rows
+  long planned_rows = -1;
   try {
     integ.emplace(sys, spec.solver);
     integ->set_stop(&io::interrupted);  // Ctrl-C also ends one long solver call (a cost run)
@@ -199,18 +215,23 @@ CaseResult run_case(const CaseSpec& spec, const io::JsonDoc& model_doc, bool out
       for (const auto& c : attachment_cols) res.poses_csv += "," + c;
       res.poses_csv += '\n';
     }
+    // reporting instants t_k = k h, computed from k (no accumulated rounding); the last is the horizon
+    const long steps = outputs ? std::lround(std::ceil(horizon_s / spec.report_step_s - 1e-9)) : 0;
+    if (outputs && table) table->rows.reserve(static_cast<size_t>(steps) + 1);
+    if (outputs && text) {  // room for every row at once: no regrowth copying megabytes (pages never written are never mapped)
+      const size_t rows = static_cast<size_t>(steps) + 2, width = 25;  // a number in its shortest form and its separator
+      res.timeseries_csv.reserve(rows * cols.size() * width);
+      res.timeseries_sto.reserve(rows * cols.size() * width);
+      res.coordinates_mot.reserve(rows * (coords.size() + 1) * width);
+      res.poses_csv.reserve(rows * (1 + 7 * static_cast<size_t>(sys.nb()) + 3 * attachments.size()) * width);
+      // the .sto and .mot headers with the rows to come (checked at the end), so that the megabytes
+      // of rows are never copied behind a header
+      sto_header_size = (res.timeseries_sto = sto_header(steps + 1, cols)).size();
+      mot_header_size = (res.coordinates_mot = mot_header(steps + 1, coords)).size();
+      planned_rows = steps + 1;
+    }
     row(0.0, integ->y(), true);
     if (outputs) {
-      // reporting instants t_k = k h, computed from k (no accumulated rounding); the last is the horizon
-      const long steps = std::lround(std::ceil(horizon_s / spec.report_step_s - 1e-9));
-      if (table) table->rows.reserve(static_cast<size_t>(steps) + 1);
-      if (text) {  // room for every row at once: no regrowth copying megabytes (pages never written are never mapped)
-        const size_t rows = static_cast<size_t>(steps) + 2, width = 25;  // a number in its shortest form and its separator
-        res.timeseries_csv.reserve(rows * cols.size() * width);
-        res.timeseries_sto.reserve(rows * cols.size() * width);
-        res.coordinates_mot.reserve(rows * (coords.size() + 1) * width);
-        res.poses_csv.reserve(rows * (1 + 7 * static_cast<size_t>(sys.nb()) + 3 * attachments.size()) * width);
-      }
       for (long k = 1; k <= steps; ++k) {
         const double t = k == steps ? horizon_s : static_cast<double>(k) * spec.report_step_s;
         integ->advance_to(t);
@@ -253,17 +274,16 @@ CaseResult run_case(const CaseSpec& spec, const io::JsonDoc& model_doc, bool out
   }
   res.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (progress) { progress->t = res.ok ? horizon_s : progress->t.load(); progress->state = res.ok ? 2 : 3; }
-  if (outputs && text && res.ok) {
-    const std::vector<std::string> cols = timeseries_columns(sys);
-    std::string sto = "timeseries\nversion=1\nnRows=" + std::to_string(res.rows) + "\nnColumns=" +
-                      std::to_string(cols.size()) + "\ninDegrees=yes\nendheader\ntime";
-    for (size_t c = 1; c < cols.size(); ++c) sto += "\t" + cols[c];
-    res.timeseries_sto = sto + "\n" + res.timeseries_sto;
-    const auto coords = coordinate_columns(cols);
-    std::string mot = "coordinates\nversion=1\nnRows=" + std::to_string(res.rows) + "\nnColumns=" + std::to_string(coords.size() + 1) +
-                      "\ninDegrees=yes\nendheader\ntime";
-    for (const auto& [k, name] : coords) mot += "\t" + name;
-    res.coordinates_mot = mot + "\n" + res.coordinates_mot;
+  if (outputs && text && planned_rows >= 0 && !(res.ok && res.rows == planned_rows)) {
+    // the headers went ahead of the rows; a failed case's texts carry none (as before), and a count
+    // of rows other than the planned one (not expected) gets its header again
+    res.timeseries_sto.erase(0, sto_header_size);
+    res.coordinates_mot.erase(0, mot_header_size);
+    if (res.ok) {
+      const std::vector<std::string> cols = timeseries_columns(sys);
+      res.timeseries_sto.insert(0, sto_header(res.rows, cols));
+      res.coordinates_mot.insert(0, mot_header(res.rows, coordinate_columns(cols)));
+    }
   }
   return res;
 }
