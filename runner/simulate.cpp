@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <chrono>
 #include <cmath>
+#include <cstddef>
 #include <numbers>
 #include <optional>
 
@@ -20,6 +21,20 @@ void put(std::string& out, double v) {
   char buf[32];
   auto r = std::to_chars(buf, buf + sizeof buf, v);
   out.append(buf, r.ptr);
+}
+
+// the headers of timeseries.sto and coordinates.mot (OpenSim's storage format) for `rows` rows
+std::string sto_header(long rows, const std::vector<std::string>& cols) {
+  std::string sto = "timeseries\nversion=1\nnRows=" + std::to_string(rows) + "\nnColumns=" + std::to_string(cols.size()) +
+                    "\ninDegrees=yes\nendheader\ntime";
+  for (size_t c = 1; c < cols.size(); ++c) sto += "\t" + cols[c];
+  return sto + "\n";
+}
+std::string mot_header(long rows, const std::vector<std::pair<size_t, std::string>>& coords) {
+  std::string mot = "coordinates\nversion=1\nnRows=" + std::to_string(rows) + "\nnColumns=" + std::to_string(coords.size() + 1) +
+                    "\ninDegrees=yes\nendheader\ntime";
+  for (const auto& [k, name] : coords) mot += "\t" + name;
+  return mot + "\n";
 }
 
 }  // namespace
@@ -85,6 +100,8 @@ CaseResult run_case(const CaseSpec& spec, const io::JsonDoc& model_doc, bool out
     return res;
   }
   std::optional<core::CvodeIntegrator> integ;
+  size_t sto_header_size = 0, mot_header_size = 0;  // the headers written ahead of the rows, for planned_rows
+  long planned_rows = -1;
   try {
     integ.emplace(sys, spec.solver);
     integ->set_stop(&io::interrupted);  // Ctrl-C also ends one long solver call (a cost run)
@@ -101,6 +118,16 @@ CaseResult run_case(const CaseSpec& spec, const io::JsonDoc& model_doc, bool out
         attachments.push_back(a);
         for (const char* x : {".x", ".y", ".z"}) attachment_cols.push_back(c->name + "." + a.name + x);
       }
+    // the number of outputs of each joint and force element, and each element's work slot (asked once)
+    std::vector<size_t> joint_outputs, force_outputs;
+    std::vector<int> force_slots;
+    for (const auto& j : sys.constraints()) joint_outputs.push_back(j->output_names().size());
+    for (size_t f = 0; f < sys.forces().size(); ++f) {
+      force_outputs.push_back(sys.forces()[f]->output_names().size());
+      force_slots.push_back(sys.work_slot(f));
+    }
+    std::string line;                // one row of timeseries.csv, without its newline
+    std::vector<size_t> field(cols.size() + 1);  // where each value's text starts in it (and its end)
     core::State s;
     double e0_total = 0.0, e0_mech = 0.0, max_balance = 0.0, energy_scale = 0.0;
 
@@ -138,27 +165,37 @@ CaseResult run_case(const CaseSpec& spec, const io::JsonDoc& model_doc, bool out
                              kin + pot, kin, pot, sto, balance, cn, euler_dev};
       size_t c = 0;
       for (double v : head) vals[c++] = v;
-      for (const auto& j : sys.constraints()) {
-        j->outputs(s, vals.data() + c);
-        c += j->output_names().size();
+      for (size_t j = 0; j < sys.constraints().size(); ++j) {
+        sys.constraints()[j]->outputs(s, vals.data() + c);
+        c += joint_outputs[j];
       }
       for (size_t f = 0; f < sys.forces().size(); ++f) {
-        const auto& e = sys.forces()[f];
-        const int slot = sys.work_slot(f);
-        e->outputs(s, slot >= 0 ? y[nq + sys.nv() + slot] : 0.0, vals.data() + c);
-        c += e->output_names().size();
+        const int slot = force_slots[f];
+        sys.forces()[f]->outputs(s, slot >= 0 ? y[nq + sys.nv() + slot] : 0.0, vals.data() + c);
+        c += force_outputs[f];
       }
       if (table) table->rows.push_back(vals);
       if (!text) return;
+      // each value formatted once: the .csv row, the .sto row (the same texts, tab-separated; angles
+      // are already in degrees) and the .mot row (the coordinates' texts) are cut from it
+      line.clear();
       for (size_t k = 0; k < cols.size(); ++k) {
-        if (k) { res.timeseries_csv += ','; res.timeseries_sto += '\t'; }
-        put(res.timeseries_csv, vals[k]);
-        put(res.timeseries_sto, vals[k]);  // angles are already in degrees
+        if (k) line += ',';
+        field[k] = line.size();
+        put(line, vals[k]);
       }
+      field[cols.size()] = line.size() + 1;
+      res.timeseries_csv += line;
       res.timeseries_csv += '\n';
+      const size_t at = res.timeseries_sto.size();
+      res.timeseries_sto += line;
+      std::replace(res.timeseries_sto.begin() + static_cast<std::ptrdiff_t>(at), res.timeseries_sto.end(), ',', '\t');
       res.timeseries_sto += '\n';
-      put(res.coordinates_mot, t);
-      for (const auto& [k, name] : coords) { res.coordinates_mot += '\t'; put(res.coordinates_mot, vals[k]); }
+      res.coordinates_mot.append(line, 0, field[1] - 1);  // t
+      for (const auto& [k, name] : coords) {
+        res.coordinates_mot += '\t';
+        res.coordinates_mot.append(line, field[k], field[k + 1] - 1 - field[k]);
+      }
       res.coordinates_mot += '\n';
       put(res.poses_csv, t);
       for (int k = 0; k < sys.nb(); ++k) {
@@ -185,17 +222,23 @@ CaseResult run_case(const CaseSpec& spec, const io::JsonDoc& model_doc, bool out
       for (const auto& c : attachment_cols) res.poses_csv += "," + c;
       res.poses_csv += '\n';
     }
+    // reporting instants t_k = k h, computed from k (no accumulated rounding); the last is the horizon
+    const long steps = outputs ? std::lround(std::ceil(horizon_s / spec.report_step_s - 1e-9)) : 0;
+    if (outputs && table) table->rows.reserve(static_cast<size_t>(steps) + 1);
+    if (outputs && text) {  // room for every row at once: no regrowth copying megabytes (pages never written are never mapped)
+      const size_t rows = static_cast<size_t>(steps) + 2, width = 25;  // a number in its shortest form and its separator
+      res.timeseries_csv.reserve(rows * cols.size() * width);
+      res.timeseries_sto.reserve(rows * cols.size() * width);
+      res.coordinates_mot.reserve(rows * (coords.size() + 1) * width);
+      res.poses_csv.reserve(rows * (1 + 7 * static_cast<size_t>(sys.nb()) + 3 * attachments.size()) * width);
+      // the .sto and .mot headers with the rows to come (checked at the end), so that the megabytes
+      // of rows are never copied behind a header
+      sto_header_size = (res.timeseries_sto = sto_header(steps + 1, cols)).size();
+      mot_header_size = (res.coordinates_mot = mot_header(steps + 1, coords)).size();
+      planned_rows = steps + 1;
+    }
     row(0.0, integ->y(), true);
     if (outputs) {
-      // reporting instants t_k = k h, computed from k (no accumulated rounding); the last is the horizon
-      const long steps = std::lround(std::ceil(horizon_s / spec.report_step_s - 1e-9));
-      if (text) {  // room for every row at once: no regrowth copying megabytes (pages never written are never mapped)
-        const size_t rows = static_cast<size_t>(steps) + 2, width = 25;  // a number in its shortest form and its separator
-        res.timeseries_csv.reserve(rows * cols.size() * width);
-        res.timeseries_sto.reserve(rows * cols.size() * width);
-        res.coordinates_mot.reserve(rows * (coords.size() + 1) * width);
-        res.poses_csv.reserve(rows * (1 + 7 * static_cast<size_t>(sys.nb()) + 3 * attachments.size()) * width);
-      }
       for (long k = 1; k <= steps; ++k) {
         const double t = k == steps ? horizon_s : static_cast<double>(k) * spec.report_step_s;
         integ->advance_to(t);
@@ -238,17 +281,16 @@ CaseResult run_case(const CaseSpec& spec, const io::JsonDoc& model_doc, bool out
   }
   res.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (progress) { progress->t = res.ok ? horizon_s : progress->t.load(); progress->state = res.ok ? 2 : 3; }
-  if (outputs && text && res.ok) {
-    const std::vector<std::string> cols = timeseries_columns(sys);
-    std::string sto = "timeseries\nversion=1\nnRows=" + std::to_string(res.rows) + "\nnColumns=" +
-                      std::to_string(cols.size()) + "\ninDegrees=yes\nendheader\ntime";
-    for (size_t c = 1; c < cols.size(); ++c) sto += "\t" + cols[c];
-    res.timeseries_sto = sto + "\n" + res.timeseries_sto;
-    const auto coords = coordinate_columns(cols);
-    std::string mot = "coordinates\nversion=1\nnRows=" + std::to_string(res.rows) + "\nnColumns=" + std::to_string(coords.size() + 1) +
-                      "\ninDegrees=yes\nendheader\ntime";
-    for (const auto& [k, name] : coords) mot += "\t" + name;
-    res.coordinates_mot = mot + "\n" + res.coordinates_mot;
+  if (outputs && text && planned_rows >= 0 && !(res.ok && res.rows == planned_rows)) {
+    // the headers went ahead of the rows; a failed case's texts carry none (as before), and a count
+    // of rows other than the planned one (not expected) gets its header again
+    res.timeseries_sto.erase(0, sto_header_size);
+    res.coordinates_mot.erase(0, mot_header_size);
+    if (res.ok) {
+      const std::vector<std::string> cols = timeseries_columns(sys);
+      res.timeseries_sto.insert(0, sto_header(res.rows, cols));
+      res.coordinates_mot.insert(0, mot_header(res.rows, coordinate_columns(cols)));
+    }
   }
   return res;
 }
