@@ -1,6 +1,7 @@
 // A talus model as a kinematic tree (see tree.h and docs/interop.md).
 #include "interop/tree.h"
 
+#include <algorithm>
 #include <cmath>
 #include <deque>
 #include <functional>
@@ -106,17 +107,16 @@ Vector3d Tree::axis(const Edge& e, const std::string& attachment) const {
 }
 
 std::optional<Pose> Tree::joint_frame(const Edge& e) const {
-  std::optional<Vector3d> o, a1, a2;
+  std::vector<std::pair<bool, Vector3d>> global;
   for (const auto& a : e.ordered) {
     const Pose& p = poses[static_cast<size_t>(a.body)];
-    if (!a.axis && !o) o = p.r + p.A() * a.local;
-    else if (a.axis && !a1) a1 = p.A() * a.local;
-    else if (a.axis && !a2) a2 = p.A() * a.local;
+    global.emplace_back(a.axis, a.axis ? Vector3d(p.A() * a.local) : Vector3d(p.r + p.A() * a.local));
   }
-  if (!o || !a1 || !a2) return std::nullopt;
+  const std::optional<io::JointFrame> F = io::joint_frame(global);
+  if (!F) return std::nullopt;
   Pose f;
-  f.r = *o;
-  f.q = Quaterniond(io::joint_frame_axes(*a1, *a2));
+  f.r = F->origin;
+  f.q = Quaterniond(F->axes);
   return f;
 }
 
@@ -150,6 +150,14 @@ std::vector<double> Tree::rates_of(int k) const {
   for (size_t h = 0; h < js.size(); ++h) axes.col(static_cast<long>(h)) = js[h].axis;
   const Eigen::VectorXd r = axes.completeOrthogonalDecomposition().solve(w_rel);
   return std::vector<double>(r.data(), r.data() + r.size());
+}
+
+double Tree::link_mass() const { return 1e-9 * *std::min_element(mass.begin(), mass.end()); }
+
+double Tree::link_inertia() const {
+  double m = 1e300;
+  for (const Vector3d& i : inertia) m = std::min(m, i.minCoeff());
+  return 1e-9 * m;
 }
 
 std::vector<std::vector<int>> Tree::children() const {

@@ -18,8 +18,6 @@ Mat3 euler_to_A(const Vec4& p) {
   return (e0 * e0 - e.dot(e)) * Mat3::Identity() + 2 * e * e.transpose() + 2 * e0 * et;
 }
 
-Mat3 link_frame(const Vec3& sj, const Vec3& si) { return io::joint_frame_axes(sj, si); }
-
 Poses::Poses(io::run_folder::PosesTable table, const Model& model) {
   body_col_ = std::move(table.body_col);
   att_col_ = std::move(table.attachment_col);
@@ -85,16 +83,13 @@ Mat4 visual_local(const Visual& v) {
 }
 
 std::optional<Mat4> joint_frame(const io::run_folder::ModelJoint& j, const std::vector<Vec3>& att) {
-  std::optional<Vec3> o, a1, a2;
-  for (size_t k = 0; k < j.attachments.size() && k < att.size(); ++k) {
-    if (!j.attachments[k].axis && !o) o = att[k];
-    else if (j.attachments[k].axis && !a1) a1 = att[k];
-    else if (j.attachments[k].axis && !a2) a2 = att[k];
-  }
-  if (!o || !a1 || !a2) return std::nullopt;
+  std::vector<std::pair<bool, Vec3>> global;
+  for (size_t k = 0; k < j.attachments.size() && k < att.size(); ++k) global.emplace_back(j.attachments[k].axis, att[k]);
+  const std::optional<io::JointFrame> F = io::joint_frame(global);
+  if (!F) return std::nullopt;
   Mat4 M = Mat4::Identity();
-  M.topLeftCorner<3, 3>() = link_frame(*a1, *a2);
-  M.topRightCorner<3, 1>() = *o;
+  M.topLeftCorner<3, 3>() = F->axes;
+  M.topRightCorner<3, 1>() = F->origin;
   return M;
 }
 

@@ -23,8 +23,6 @@ using Mat4 = Eigen::Matrix4d;
 
 // rotation matrix of Euler parameters p = (e0, e): A = (e0² - eᵀe) I + 2 e eᵀ + 2 e0 ẽ (docs/equations.md, "Conventions")
 Mat3 euler_to_A(const Vec4& p);
-// F = [a b c], a = sj, b = normalize(si - (si·a) a), c = a × b
-Mat3 link_frame(const Vec3& sj, const Vec3& si);
 
 using Model = io::run_folder::CaseModel;  // a case's model.json (io/run_folder.h)
 using Visual = io::run_folder::Visual;

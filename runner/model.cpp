@@ -131,25 +131,21 @@ std::optional<Model> build_model(const io::JsonDoc& doc, const json& model, Erro
       // its attachments (poses.csv columns, markers) and the frame they define for its visuals:
       // origin at the first point, axes from the first two axes (docs/LAYOUT.md "model.json")
       json ratt = json::array();
-      std::optional<Eigen::Vector3d> origin, a1, a2;
+      std::vector<std::pair<bool, Eigen::Vector3d>> global;
       for (const auto& at : c->attachments()) {
         const core::Body& ab = bodies[static_cast<size_t>(at.body)];
         ratt.push_back({{"name", at.name}, {"body", ab.name}, {"kind", at.axis ? "axis" : "point"}});
-        const Eigen::Vector3d g = at.axis ? Eigen::Vector3d(core::rotation_from_euler(ab.p0) * at.local)
-                                          : Eigen::Vector3d(ab.r0 + core::rotation_from_euler(ab.p0) * at.local);
-        if (!at.axis && !origin) origin = g;
-        else if (at.axis && !a1) a1 = g.normalized();
-        else if (at.axis && !a2) a2 = g.normalized();
+        const Eigen::Matrix3d A = core::rotation_from_euler(ab.p0);
+        global.emplace_back(at.axis, at.axis ? Eigen::Vector3d((A * at.local).normalized()) : Eigen::Vector3d(ab.r0 + A * at.local));
       }
       rj["attachments"] = ratt;
       if (j.has("visuals")) {
-        if (!origin || !a1 || !a2) {
-          j.error("visuals", "a joint whose attachments include a point and two axes (the frame its visuals move with)", j.get("visuals"));
-        } else {
-          // (parallel axes are the joint's own error, reported by the solver; any perpendicular then)
-          const Eigen::Matrix3d F = io::joint_frame_axes(*a1, *a2);
-          json vis = read_visuals(j, "visuals", F, *origin, model_dir);
+        // (parallel axes are the joint's own error, reported by the solver; any perpendicular then)
+        if (const std::optional<io::JointFrame> F = io::joint_frame(global)) {
+          json vis = read_visuals(j, "visuals", F->axes, F->origin, model_dir);
           if (!vis.empty()) rj["visuals"] = vis;
+        } else {
+          j.error("visuals", "a joint whose attachments include a point and two axes (the frame its visuals move with)", j.get("visuals"));
         }
       }
       sys.add_constraint(std::move(c));
