@@ -96,11 +96,7 @@ MjcfResult export_mjcf(const json& model, const std::string& doc_file, bool part
     throw ConfigError(msg);
   }
 
-  double link_mass = 1e300, link_inertia = 1e300;
-  for (size_t k = 0; k < t.names.size(); ++k) {
-    link_mass = std::min(link_mass, 1e-9 * t.mass[k]);
-    link_inertia = std::min(link_inertia, 1e-9 * t.inertia[k].minCoeff());
-  }
+  const double link_mass = t.link_mass(), link_inertia = t.link_inertia();
   // the tree, depth first in body order; joints in the child body, in its frame
   const auto children = t.children();
   const size_t nb = t.names.size();

@@ -93,13 +93,7 @@ OsimResult export_osim(const nlohmann::json& model, const std::string& doc_file,
     throw ConfigError(msg);
   }
   const size_t nb = t.names.size();
-  // the massless link's body: the smallest mass and inertia far below every body's
-  double min_mass = 1e300, min_inertia = 1e300;
-  for (size_t k = 0; k < nb; ++k) {
-    min_mass = std::min(min_mass, t.mass[k]);
-    min_inertia = std::min(min_inertia, t.inertia[k].minCoeff());
-  }
-  const double link_mass = 1e-9 * min_mass, link_inertia = 1e-9 * min_inertia;
+  const double link_mass = t.link_mass(), link_inertia = t.link_inertia();
 
   std::string bodies, joints;
   const std::string I6 = "        ", I8 = "          ", I10 = "            ";

@@ -94,6 +94,10 @@ struct Tree {
   // origin, q its axes; nullopt for a joint without a point and two axes
   std::optional<Pose> joint_frame(const Edge& e) const;
   std::vector<std::vector<int>> children() const;  // index size(): the world's
+  // the mass and principal moment of a body standing for a massless link (a frame between two
+  // hinges), where a format needs a body there: 1e-9 of the lightest body's, far below every body
+  double link_mass() const;
+  double link_inertia() const;
 };
 
 // `format` names the target in messages ("MJCF", "OpenSim"); ConfigError when the model does not
