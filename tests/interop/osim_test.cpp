@@ -153,6 +153,23 @@ std::map<std::string, X> poses(const Node& doc, const std::map<std::string, doub
   return body;
 }
 
+// ‖Φ‖ of talus's joint equations with every body where the file's kinematics puts it (`moved`)
+double phi_at(const talus::core::System& sys, const Eigen::VectorXd& q, std::map<std::string, X>& moved) {
+  Eigen::VectorXd qm = q, vm = Eigen::VectorXd::Zero(6 * sys.nb());
+  for (int k = 0; k < sys.nb(); ++k) {
+    const X& x = moved["/bodyset/" + sys.bodies()[static_cast<size_t>(k)].name];
+    const Eigen::Quaterniond e(x.R);
+    qm.segment<3>(7 * k) = x.p;
+    qm.segment<4>(7 * k + 3) = Eigen::Vector4d(e.w(), e.x(), e.y(), e.z());
+  }
+  talus::core::State s;
+  talus::core::make_state(sys.nb(), qm.data(), vm.data(), 0.0, s);
+  Eigen::VectorXd phi, gamma;
+  Eigen::MatrixXd D;
+  sys.assemble(s, phi, D, gamma);
+  return phi.norm();
+}
+
 TEST(Osim, BodiesJointsAndCoordinatesReadBackWithTheirNumbers) {
   const auto ex = talus::runner::load_experiment(fs::path(TALUS_TEST_SOURCE_DIR) / "experiments/paper.json");
   const talus::runner::CaseSpec* c = nullptr;
@@ -210,19 +227,7 @@ TEST(Osim, BodiesJointsAndCoordinatesReadBackWithTheirNumbers) {
   // at other coordinates the file's bodies satisfy talus's joint equations
   for (const auto& [a, b] : std::vector<std::pair<double, double>>{{0.3, -0.2}, {-0.7, 0.9}, {1.2, 0.4}}) {
     auto moved = poses(*model, {{"ankle_j", a}, {"ankle_i", b}});
-    Eigen::VectorXd qm = q, vm = Eigen::VectorXd::Zero(v.size());
-    for (int k = 0; k < sys.nb(); ++k) {
-      const X& x = moved["/bodyset/" + sys.bodies()[static_cast<size_t>(k)].name];
-      const Eigen::Quaterniond e(x.R);
-      qm.segment<3>(7 * k) = x.p;
-      qm.segment<4>(7 * k + 3) = Eigen::Vector4d(e.w(), e.x(), e.y(), e.z());
-    }
-    talus::core::State s;
-    talus::core::make_state(sys.nb(), qm.data(), vm.data(), 0.0, s);
-    Eigen::VectorXd phi, gamma;
-    Eigen::MatrixXd D;
-    sys.assemble(s, phi, D, gamma);
-    EXPECT_LT(phi.norm(), 1e-12) << "coordinates " << a << ", " << b;
+    EXPECT_LT(phi_at(sys, q, moved), 1e-12) << "coordinates " << a << ", " << b;
     // and the motion is real: the foot has moved
     EXPECT_GT((moved["/bodyset/main_foot"].p - at_zero["/bodyset/main_foot"].p).norm(), 1e-3);
   }
@@ -247,19 +252,7 @@ TEST(Osim, TheClassicalJointIsOneCustomJointOfTwoRotations) {
   sys.initial_coordinates(q, v);
   for (const auto& [a, b] : std::vector<std::pair<double, double>>{{0.0, 0.0}, {0.5, -0.3}, {-1.0, 1.1}}) {
     auto moved = poses(*model, {{"ankle_j", a}, {"ankle_i", b}});
-    Eigen::VectorXd qm = q, vm = Eigen::VectorXd::Zero(v.size());
-    for (int k = 0; k < sys.nb(); ++k) {
-      const X& x = moved["/bodyset/" + sys.bodies()[static_cast<size_t>(k)].name];
-      const Eigen::Quaterniond e(x.R);
-      qm.segment<3>(7 * k) = x.p;
-      qm.segment<4>(7 * k + 3) = Eigen::Vector4d(e.w(), e.x(), e.y(), e.z());
-    }
-    talus::core::State s;
-    talus::core::make_state(sys.nb(), qm.data(), vm.data(), 0.0, s);
-    Eigen::VectorXd phi, gamma;
-    Eigen::MatrixXd D;
-    sys.assemble(s, phi, D, gamma);
-    EXPECT_LT(phi.norm(), 1e-12) << "coordinates " << a << ", " << b;
+    EXPECT_LT(phi_at(sys, q, moved), 1e-12) << "coordinates " << a << ", " << b;
   }
 }
 
@@ -440,19 +433,7 @@ TEST(Osim, APrismaticJointIsACustomJointTranslatingAlongItsAxis) {
   }
   for (const double s : {0.1, -0.2}) {
     auto moved = poses(*model, {{"spin", 0.4}, {"hinge1", 0.2}, {"hinge2", -0.3}, {"slide", s}});
-    Eigen::VectorXd qm = q, vm = Eigen::VectorXd::Zero(v.size());
-    for (int k = 0; k < sys.nb(); ++k) {
-      const X& x = moved["/bodyset/" + sys.bodies()[static_cast<size_t>(k)].name];
-      const Eigen::Quaterniond e(x.R);
-      qm.segment<3>(7 * k) = x.p;
-      qm.segment<4>(7 * k + 3) = Eigen::Vector4d(e.w(), e.x(), e.y(), e.z());
-    }
-    talus::core::State st;
-    talus::core::make_state(sys.nb(), qm.data(), vm.data(), 0.0, st);
-    Eigen::VectorXd phi, gamma;
-    Eigen::MatrixXd D;
-    sys.assemble(st, phi, D, gamma);
-    EXPECT_LT(phi.norm(), 1e-12) << "slide " << s;
+    EXPECT_LT(phi_at(sys, q, moved), 1e-12) << "slide " << s;
     // the shaft stands along z: the slider's height changes by the coordinate
     EXPECT_NEAR(moved["/bodyset/slider"].p.z() - at_zero.at("/bodyset/slider").p.z(), s, 1e-12);
   }
