@@ -19,27 +19,22 @@
 #include <string>
 #include <vector>
 
+#include "bench/timing.h"
 #include "runner/experiment.h"
 #include "runner/simulate.h"
 #include "tests/core/joint_coordinate_model.h"
 
 namespace {
 
+using talus::bench::median;
+using talus::bench::cpu_now;
+
 using talus::jc::V3;
 using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
-double cpu_now() {
-  timespec ts;
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? 0.0 : v[v.size() / 2];
-}
 
 struct Timing {
   double cpu = 0.0, wall = 0.0;  // medians

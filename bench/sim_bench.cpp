@@ -11,20 +11,15 @@
 #include <vector>
 
 #include "core/cvode_integrator.h"
+#include "bench/timing.h"
 #include "runner/experiment.h"
 #include "runner/model.h"
 #include "runner/simulate.h"
 
 namespace {
-double cpu_now() {
-  timespec ts;
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
-}
+
+using talus::bench::median;
+using talus::bench::cpu_now;
 }  // namespace
 
 int main(int argc, char** argv) {

@@ -25,12 +25,15 @@
 
 #include <nlohmann/json.hpp>
 
+#include "bench/timing.h"
 #include "io/data_dir.h"
 #include "io/io.h"
 
 extern char** environ;
 
 namespace {
+
+using talus::bench::median;
 
 struct Timed {
   double wall_s = -1, cpu_s = -1;  // -1: the command failed
@@ -61,10 +64,6 @@ Timed run(const std::vector<std::string>& args, const std::string& err = "/dev/n
   return t;
 }
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? 0 : v[v.size() / 2];
-}
 
 struct Phase {
   std::string name;

@@ -789,9 +789,9 @@ Built build(const RunData& run) {
   bool any_pictures = false;
   if (!plots.empty()) {
     root.set("plot_scripts", true);
-    std::string js = "talusPlots = {";
-    for (const auto& [id, text] : plots) js += (js.size() > 14 ? "," : "") + json(id).dump() + ":" + text;
-    out.files.emplace_back("viewer/plots.js", js + "};\n");
+    std::string members;
+    for (const auto& [id, text] : plots) members += (members.empty() ? "" : ",") + json(id).dump() + ":" + text;
+    out.files.emplace_back("viewer/plots.js", "talusPlots = {" + members + "};\n");
   }
   bool any_viewer = false;
   size_t not_rendered = 0;
