@@ -1,13 +1,15 @@
 // Integration methods side by side on every case of an experiment whose model the joint-coordinate
 // reference covers (by default experiments/paper.json, its 5-s cases): for each method of
-// core/cvode_integrator.h (Adams also with its own highest order, 12) and four tolerances, the
+// core/cvode_integrator.h (Adams also with its own highest order, 12) and six tolerances (1e-7 to 1e-12), the
 // time of a whole run without outputs (a cost run: model building, assembly, integration; the
 // median of REPETITIONS runs, thread CPU time and wall), its RHS evaluations, and the max distance
 // of the observed centre of mass from the joint-coordinate reference of
 // tests/core/joint_coordinate_model.h (smooth cases: RK4 h = 2.5e-5 s; cone cases: adaptive RK4,
-// tolerance 1e-13). The fixed-step RK4 in joint coordinates at h = 1e-3 s (the report step) is
-// timed and measured the same way, as the reference method that a Cartesian method is compared
-// to; per case the fastest Cartesian run whose error is at most RK4's is named with its time ratio.
+// tolerance 1e-13). Each method runs in the Cartesian formulation and, for the methods that fit
+// it, in talus's joint-coordinate formulation ("coordinates": "joint", core/joint_space.h). The
+// fixed-step RK4 in joint coordinates at h = 1e-3 s (the report step) is timed and measured the
+// same way, as the reference method that talus's methods are compared to; per case the fastest run
+// whose error is at most RK4's is named with its time ratio.
 // Usage: integrator_bench [experiment.json] [REPETITIONS (3)]   (default: the source tree's experiments/paper.json)
 #include "talus_source_dir.h"
 #include <algorithm>
@@ -104,14 +106,21 @@ int main(int argc, char** argv) {
     Method method;
     int max_order;  // 0: the experiment's
     const char* label;
+    talus::core::Coordinates coordinates = talus::core::Coordinates::kCartesian;
   };
+  const auto joint = talus::core::Coordinates::kJoint;
   const Variant variants[] = {{Method::kBdf, 0, "bdf"},
                               {Method::kBdfKrylov, 0, "bdf_krylov"},
                               {Method::kAdams, 0, "adams"},
                               {Method::kAdams, 12, "adams, max_order 12"},
                               {Method::kErkDormandPrince, 0, "erk_dormand_prince_5"},
                               {Method::kErkVerner, 0, "erk_verner_8"},
-                              {Method::kErkFehlberg, 0, "erk_fehlberg_8"}};
+                              {Method::kErkFehlberg, 0, "erk_fehlberg_8"},
+                              {Method::kBdf, 0, "joint: bdf", joint},
+                              {Method::kAdams, 12, "joint: adams, order 12", joint},
+                              {Method::kErkDormandPrince, 0, "joint: erk_dormand_pr", joint},
+                              {Method::kErkVerner, 0, "joint: erk_verner_8", joint},
+                              {Method::kErkFehlberg, 0, "joint: erk_fehlberg_8", joint}};
   struct Best {
     std::string case_dir, label;
     double tol = 0, ratio = INFINITY, err = 0, rk4_err = 0, rk4_cpu = 0, cpu = 0;
@@ -137,9 +146,10 @@ int main(int argc, char** argv) {
                 rk4_t.cpu, rk4_t.wall, rk4_t.wall, 4 * n_out, "-", rk4_err, "1.00");
     Best best{c->dir(), "", 0, INFINITY, 0, rk4_err, rk4_t.cpu, 0};
     for (const Variant& va : variants) {
-      for (double tol : {1e-8, 1e-10, 1e-11, 1e-12}) {
+      for (double tol : {1e-7, 1e-8, 1e-9, 1e-10, 1e-11, 1e-12}) {
         talus::runner::CaseSpec spec = *c;
         spec.solver.method = va.method;
+        spec.solver.coordinates = va.coordinates;
         if (va.max_order > 0) spec.solver.max_order = va.max_order;
         spec.solver.rtol = spec.solver.atol = tol;
         talus::runner::CaseResult cost;
@@ -168,7 +178,7 @@ int main(int argc, char** argv) {
               "integration alone (wall, after the model's building); error: the max distance of the observed centre of mass\n"
               "from the fine joint-coordinate reference at the report instants (with outputs); /RK4: CPU time over the\n"
               "joint-coordinate RK4's.\n\n");
-  std::printf("fastest Cartesian run at RK4's error or better (target: <= 2x RK4's time):\n");
+  std::printf("fastest run at RK4's error or better (target: <= 2x RK4's time; \"joint:\" the joint-coordinate formulation):\n");
   std::printf("%-30s %11s %9s %-22s %7s %11s %9s %7s\n", "case", "RK4 error", "RK4 CPU", "method", "rtol", "error m", "CPU s", "/RK4");
   for (const Best& b : summary) {
     if (b.label.empty()) {

@@ -52,10 +52,11 @@ int main(int argc, char** argv) {
     }
     auto model = talus::runner::build_model(ex.model_doc, c->model, errors);
     talus::core::CvodeIntegrator integ(*model->system, c->solver);
-    std::vector<double> ydot(static_cast<size_t>(integ.size()));
+    // the right-hand side the integrator calls (of the Cartesian or the joint coordinates, as the case sets)
+    std::vector<double> ydot(static_cast<size_t>(integ.integrated_size()));
     const int n = 20000;
     const double c2 = cpu_now();
-    for (int i = 0; i < n; ++i) integ.rhs(0.0, integ.y(), ydot.data());
+    for (int i = 0; i < n; ++i) integ.eval(0.0, integ.integrated_state(), ydot.data());
     const double rhs_us = (cpu_now() - c2) / n * 1e6;
     total_cpu += median(cpu);
     std::printf("%-34s %9.4f %9.4f %9.4f %9ld %8ld %8ld %7ld %10.2f %9.2f\n", c->dir().c_str(), median(wall), median(cpu),

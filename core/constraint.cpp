@@ -27,6 +27,8 @@ void rotation_motion(const State& s, int k, const Vec3& axis, const Vec3& point,
 
 Vec3 local_point(const Body& b, const Vec3& P) { return rotation_from_euler(b.p0).transpose() * (P - b.r0); }
 Vec3 local_vector(const Body& b, const Vec3& a) { return rotation_from_euler(b.p0).transpose() * a; }
+Vec3 initial_point(const Body& b, const Vec3& s_local) { return b.r0 + rotation_from_euler(b.p0) * s_local; }
+Vec3 initial_vector(const Body& b, const Vec3& a_local) { return rotation_from_euler(b.p0) * a_local; }
 
 void perpendicular_pair(const Vec3& n, Vec3& u, Vec3& w) {
   // start from the global axis least aligned with n

@@ -3,6 +3,7 @@
 //   Φ̇ = D v, and γ = -Ḋ v so that D v̇ = γ. Each level must be exactly the time derivative of
 //   the one before; tests/core check D and γ against finite differences.
 #pragma once
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -12,6 +13,26 @@
 #include "core/state.h"
 
 namespace talus::core {
+
+// One joint of a tree in the joint-coordinate formulation (core/joint_space.h; docs/equations.md,
+// "Joint coordinates formulation"): body `child` moves relative to body `parent` (-1: the ground)
+// by the product of the screws' motions, G_child = G_parent exp(ξ_1 θ_1) ... exp(ξ_n θ_n), where G
+// is a body's displacement from its initial pose and each screw ξ is given in global coordinates at
+// the initial configuration: a turn about `axis` through `point`, a slide along `axis`, or a ball:
+// any turn about `point`, its coordinates Euler parameters and its rates the angular velocity in
+// the axes that the motions before it carry (three degrees of freedom). θ = 0 (Euler parameters
+// (1, 0, 0, 0)) is the initial configuration.
+struct Screw {
+  Vec3 axis = Vec3::Zero();      // unit (unused for a ball)
+  Vec3 point = Vec3::Zero();     // a point of the turning axis, the ball's centre (unused for a slide)
+  bool slide = false;
+  bool ball = false;
+  int dof() const { return ball ? 3 : 1; }
+};
+struct TreeJoint {
+  int parent = -1, child = -1;
+  std::vector<Screw> screws;     // their dof() sum to the joint's degrees of freedom (none for a weld)
+};
 
 class Constraint {
  public:
@@ -48,6 +69,12 @@ class Constraint {
   // named outputs with their unit in the name's suffix (time-series columns <joint>.<output>)
   virtual std::vector<std::string> output_names() const { return {}; }
   virtual void outputs(const State&, double*) const {}
+  // the joint as a tree joint of the joint-coordinate formulation, from the bodies' initial poses
+  // (the System's, after any assembly), or nothing when its motion is not a product of screws (a
+  // spherical joint, a distance, a driver, a lock): such joints stay constraint equations there.
+  // tests/core check, for every type that has one, that the screws' motions keep Φ = 0 and D v = 0
+  // and number the joint's degrees of freedom.
+  virtual std::optional<TreeJoint> tree_joint(const std::vector<Body>& /*bodies*/) const { return std::nullopt; }
 
   std::string name;
 };
@@ -93,6 +120,9 @@ namespace talus::core {
 // a global point / vector at the initial configuration expressed in body coordinates
 Vec3 local_point(const Body& b, const Vec3& P);
 Vec3 local_vector(const Body& b, const Vec3& a);
+// a body point / vector given in body coordinates, in global coordinates at the initial configuration
+Vec3 initial_point(const Body& b, const Vec3& s_local);
+Vec3 initial_vector(const Body& b, const Vec3& a_local);
 // two unit vectors perpendicular to a unit vector n and to each other
 void perpendicular_pair(const Vec3& n, Vec3& u, Vec3& w);
 }  // namespace talus::core

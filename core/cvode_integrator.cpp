@@ -1,6 +1,9 @@
 #include "core/cvode_integrator.h"
 
+#include <algorithm>
 #include <cstdlib>
+#include <string>
+#include <vector>
 #include <arkode/arkode_erkstep.h>
 #include <cvode/cvode.h>
 #include <nvector/nvector_serial.h>
@@ -43,7 +46,7 @@ void check_ark(int flag, const char* call) {
 int rhs_callback(sunrealtype t, N_Vector y, N_Vector ydot, void* user) {
   auto* self = static_cast<CvodeIntegrator*>(user);
   if (self->stop_requested()) return -1;  // unrecoverable: CVode returns CV_RHSFUNC_FAIL at once
-  return self->rhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
+  return self->eval(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
 }
 
 }  // namespace
@@ -59,6 +62,8 @@ const char* method_name(Method m) {
   }
   return "bdf";
 }
+
+const char* coordinates_name(Coordinates c) { return c == Coordinates::kJoint ? "joint" : "cartesian"; }
 
 const char* method_description(Method m) {
   switch (m) {
@@ -93,16 +98,35 @@ struct CvodeIntegrator::Impl {
 };
 
 CvodeIntegrator::CvodeIntegrator(System& system, const SolverSettings& st)
-    : impl_(std::make_unique<Impl>()), sys_(system), n_(system.nq() + system.nv() + system.nw()) {
+    : impl_(std::make_unique<Impl>()), sys_(system), nq_(system.nq()), nv_(system.nv()), nw_(system.nw()) {
   Impl& m = *impl_;
-  check(SUNContext_Create(nullptr, &m.ctx), "SUNContext_Create");
-  m.y = check_ptr(N_VNew_Serial(n_, m.ctx), "N_VNew_Serial");
   Eigen::VectorXd q, v;
   sys_.initial_coordinates(q, v);
+  if (st.coordinates == Coordinates::kJoint) {
+    try {
+      js_ = std::make_unique<JointSpace>(sys_);
+    } catch (const std::invalid_argument& e) {
+      throw SolverError(e.what());
+    }
+  }
+  n_ = js_ ? js_->nq() + js_->n() + nw_ : nq_ + nv_ + nw_;
+  check(SUNContext_Create(nullptr, &m.ctx), "SUNContext_Create");
+  m.y = check_ptr(N_VNew_Serial(n_, m.ctx), "N_VNew_Serial");
   double* y = N_VGetArrayPointer(m.y);
-  for (int i = 0; i < sys_.nq(); ++i) y[i] = q(i);
-  for (int i = 0; i < sys_.nv(); ++i) y[sys_.nq() + i] = v(i);
-  for (int i = sys_.nq() + sys_.nv(); i < n_; ++i) y[i] = 0.0;
+  for (int i = 0; i < n_; ++i) y[i] = 0.0;
+  if (js_) {
+    // θ at the initial configuration; the rates are those of the initial velocities
+    js_->initial_coordinates(y);
+    const double residual = js_->initial_rates(v, y + js_->nq());
+    if (!(residual <= 1e-9 * std::max(1.0, v.norm())))
+      throw SolverError("the initial velocities are not motions of the tree's joints (a residual of " +
+                        std::to_string(residual) + " in the joint-coordinate formulation)");
+    cart_.assign(static_cast<size_t>(nq_ + nv_ + nw_), 0.0);
+    update_cartesian();
+  } else {
+    for (int i = 0; i < nq_; ++i) y[i] = q(i);
+    for (int i = 0; i < nv_; ++i) y[nq_ + i] = v(i);
+  }
   method_ = st.method;
   const bool cvode = st.method == Method::kBdf || st.method == Method::kBdfKrylov || st.method == Method::kAdams;
   if (!cvode) {
@@ -148,6 +172,49 @@ CvodeIntegrator::CvodeIntegrator(System& system, const SolverSettings& st)
 
 CvodeIntegrator::~CvodeIntegrator() = default;
 
+int CvodeIntegrator::eval(double t, const double* y, double* ydot) {
+  if (!js_) return rhs(t, y, ydot);
+  const int n = js_->n(), nq = js_->nq();
+  if (js_->accelerations(t, y, y + nq, ydot + nq) != SolveStatus::kOk) {
+    ++bad_states_;
+    return 1;
+  }
+  js_->coordinate_rates(y, y + nq, ydot);
+  sys_.dissipated_powers(js_->last_state(), ydot + nq + n);
+  return 0;
+}
+
+void CvodeIntegrator::update_cartesian() {
+  const double* y = N_VGetArrayPointer(impl_->y);
+  const int n = js_->n(), nqj = js_->nq();
+  js_->state(y, y + nqj, t_, state_);
+  for (int k = 0; k < sys_.nb(); ++k) {
+    const BodyState& b = state_[k];
+    double* q = cart_.data() + 7 * k;
+    double* v = cart_.data() + nq_ + 6 * k;
+    for (int a = 0; a < 3; ++a) {
+      q[a] = b.r(a);
+      v[a] = b.rd(a);
+      v[3 + a] = b.w(a);
+    }
+    for (int a = 0; a < 4; ++a) q[3 + a] = b.p(a);
+  }
+  for (int w = 0; w < nw_; ++w) cart_[static_cast<size_t>(nq_ + nv_ + w)] = y[nqj + n + w];
+}
+
+int CvodeIntegrator::output_rates(double* ydot) {
+  if (!js_) return rhs(t_, y(), ydot);
+  const double* y = N_VGetArrayPointer(impl_->y);
+  std::vector<double> ud(static_cast<size_t>(js_->n()));
+  if (js_->accelerations(t_, y, y + js_->nq(), ud.data(), &vdot_) != SolveStatus::kOk) return 1;
+  const State& s = js_->last_state();
+  sys_.update_phi(s);
+  sys_.coordinate_rates(cart_.data(), cart_.data() + nq_, ydot);
+  for (int i = 0; i < nv_; ++i) ydot[nq_ + i] = vdot_(i);
+  sys_.dissipated_powers(s, ydot + nq_ + nv_);
+  return 0;
+}
+
 int CvodeIntegrator::rhs(double t, const double* y, double* ydot) {
   const int nq = sys_.nq(), nv = sys_.nv();
   make_state(sys_.nb(), y, y + nq, t, state_);
@@ -167,9 +234,12 @@ void CvodeIntegrator::advance_to(double t_out) {
   if (impl_->erk) check_ark(ERKStepEvolve(impl_->erk, t_out, impl_->y, &t_reached, ARK_NORMAL), "ERKStepEvolve");
   else check(CVode(impl_->mem, t_out, impl_->y, &t_reached, CV_NORMAL), "CVode");
   t_ = t_reached;
+  if (js_) update_cartesian();
 }
 
-const double* CvodeIntegrator::y() const { return N_VGetArrayPointer(impl_->y); }
+const double* CvodeIntegrator::integrated_state() const { return N_VGetArrayPointer(impl_->y); }
+
+const double* CvodeIntegrator::y() const { return js_ ? cart_.data() : N_VGetArrayPointer(impl_->y); }
 
 SolverCounters CvodeIntegrator::counters() const {
   SolverCounters c;

@@ -4,6 +4,9 @@
 // (default), CVODE Adams-Moulton with fixed-point iteration (no Jacobian: for non-stiff cases),
 // and ARKODE's explicit Runge-Kutta tables (Dormand-Prince 5(4), Verner 8(5), Fehlberg 13 7(8)). Every failed call becomes a SolverError naming the call and
 // CVODE's message; the right-hand side never throws, it returns CVODE's codes.
+// Coordinates (SolverSettings::coordinates, the solver's "coordinates"): Cartesian (the System's
+// form, y = (q, v, W)) or the joint coordinates of a tree (core/joint_space.h, y = (θ, u, W));
+// either way y() and output_rates() give the Cartesian state and rates.
 #pragma once
 #include <memory>
 #include <stdexcept>
@@ -11,6 +14,7 @@
 
 #include <Eigen/Dense>
 
+#include "core/joint_space.h"
 #include "core/system.h"
 
 namespace talus::core {
@@ -29,8 +33,14 @@ const char* method_name(Method m);
 // the manifest's description of the method
 const char* method_description(Method m);
 
+enum class Coordinates { kCartesian, kJoint };
+inline constexpr Coordinates kCoordinates[] = {Coordinates::kCartesian, Coordinates::kJoint};
+// "cartesian", "joint"
+const char* coordinates_name(Coordinates c);
+
 struct SolverSettings {
   Method method = Method::kBdf;
+  Coordinates coordinates = Coordinates::kCartesian;
   double rtol = 1e-10;
   double atol = 1e-10;
   int max_order = 5;         // BDF: at most 5, Adams: at most 12 (CVODE's limits)
@@ -66,12 +76,22 @@ class CvodeIntegrator {
   // integrates to exactly t_out (interpolated in CVODE's dense output)
   void advance_to(double t_out);
   double t() const { return t_; }
-  int size() const { return n_; }
+  int size() const { return nq_ + nv_ + nw_; }  // of y() and output_rates()
   const double* y() const;  // (nq + nv + nw): q, v, the work of each dissipative element
   SolverCounters counters() const;
+  // the rates of y() at the current state (q̇, v̇, the dissipated powers), with the System's
+  // last_phi() there; 0, or 1 where the accelerations could not be solved
+  int output_rates(double* ydot);
+  // the joint-coordinate formulation, or null for the Cartesian one
+  const JointSpace* joint_space() const { return js_.get(); }
 
-  // the right-hand side, also used to evaluate accelerations at output instants; returns 0 or 1
+  // the Cartesian right-hand side at y (nq + nv + nw); returns 0 or 1
   int rhs(double t, const double* y, double* ydot);
+  // the right-hand side of the integrated state (Cartesian or joint coordinates)
+  int eval(double t, const double* y, double* ydot);
+  // the integrated state (integrated_size(): y() itself in Cartesian coordinates, (θ, u, W) in joint coordinates)
+  const double* integrated_state() const;
+  int integrated_size() const { return n_; }
   // a predicate polled at every RHS evaluation of advance_to: once it returns true, CVODE stops
   // (its RHS fails unrecoverably) and advance_to throws SolverError, however long the interval
   void set_stop(bool (*stop)()) { stop_ = stop; }
@@ -81,7 +101,11 @@ class CvodeIntegrator {
   struct Impl;
   std::unique_ptr<Impl> impl_;
   System& sys_;
-  int n_;
+  std::unique_ptr<JointSpace> js_;
+  int n_;  // of the integrated state
+  int nq_, nv_, nw_;
+  void update_cartesian();  // cart_ from the joint coordinates
+  std::vector<double> cart_;
   Method method_ = Method::kBdf;
   double t_ = 0.0;
   long bad_states_ = 0;

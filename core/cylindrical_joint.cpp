@@ -26,3 +26,12 @@ void CylindricalJoint::outputs(const State& s, double* out) const {
 }
 
 }  // namespace talus::core
+
+namespace talus::core {
+// a turn about the axis (fixed in body j) through P and a slide along it
+std::optional<TreeJoint> CylindricalJoint::tree_joint(const std::vector<Body>& b) const {
+  const Body& bj = b[static_cast<size_t>(l_.j)];
+  const Vec3 a = initial_vector(bj, l_.uj.cross(l_.wj)), P = initial_point(bj, l_.sPj);
+  return TreeJoint{l_.j, l_.i, {Screw{a, P, false}, Screw{a, P, true}}};
+}
+}  // namespace talus::core

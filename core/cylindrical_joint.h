@@ -17,6 +17,7 @@ class CylindricalJoint final : public Constraint {
   void gamma(const State& s, Eigen::Ref<Eigen::VectorXd> out) const override { l_.gamma(s, out); }
   std::vector<int> bodies() const override { return {l_.i, l_.j}; }
   std::vector<Attachment> attachments() const override { return l_.attachments(); }
+  std::optional<TreeJoint> tree_joint(const std::vector<Body>& bodies) const override;
   Eigen::MatrixXd allowed_motions(const State& s, int nv) const override;
   // its two coordinates and their rates: the turn about the axis since the start (docs/equations.md,
   // "Joint coordinates", as a revolute's) and the translation along it (as a prismatic's)

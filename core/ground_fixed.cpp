@@ -45,3 +45,7 @@ std::vector<Constraint::Attachment> GroundFixed::attachments() const { return {}
 Eigen::MatrixXd GroundFixed::allowed_motions(const State&, int nv) const { return Eigen::MatrixXd::Zero(nv, 0); }
 
 }  // namespace talus::core
+
+namespace talus::core {
+std::optional<TreeJoint> GroundFixed::tree_joint(const std::vector<Body>&) const { return TreeJoint{-1, k_, {}}; }
+}  // namespace talus::core

@@ -75,3 +75,8 @@ Eigen::MatrixXd ModifiedUniversalJoint::allowed_motions(const State& s, int nv) 
 }
 
 }  // namespace talus::core
+
+namespace talus::core {
+// the link turns about s_j through P_j, body i about s_i through P_i at the link's other end
+std::optional<TreeJoint> ModifiedUniversalJoint::tree_joint(const std::vector<Body>& b) const { return universal_tree_joint(g_, b); }
+}  // namespace talus::core

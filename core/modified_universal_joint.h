@@ -29,6 +29,7 @@ class ModifiedUniversalJoint final : public Constraint {
   void gamma(const State& s, Eigen::Ref<Eigen::VectorXd> out) const override;
   std::vector<int> bodies() const override;
   std::vector<Attachment> attachments() const override;
+  std::optional<TreeJoint> tree_joint(const std::vector<Body>& bodies) const override;
   Eigen::MatrixXd allowed_motions(const State& s, int nv) const override;
   const UniversalGeometry& geometry() const { return g_; }
   double link_length() const { return l_; }

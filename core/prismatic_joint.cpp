@@ -78,3 +78,11 @@ void PrismaticJoint::outputs(const State& s, double* out) const {
 }
 
 }  // namespace talus::core
+
+namespace talus::core {
+// a slide along the axis (fixed in body j)
+std::optional<TreeJoint> PrismaticJoint::tree_joint(const std::vector<Body>& b) const {
+  const Body& bj = b[static_cast<size_t>(l_.j)];
+  return TreeJoint{l_.j, l_.i, {Screw{initial_vector(bj, l_.uj.cross(l_.wj)), initial_point(bj, l_.sPj), true}}};
+}
+}  // namespace talus::core

@@ -35,6 +35,7 @@ class PrismaticJoint final : public Constraint {
   void gamma(const State& s, Eigen::Ref<Eigen::VectorXd> out) const override;
   std::vector<int> bodies() const override { return {l_.i, l_.j}; }
   std::vector<Attachment> attachments() const override { return l_.attachments(); }
+  std::optional<TreeJoint> tree_joint(const std::vector<Body>& bodies) const override;
   Eigen::MatrixXd allowed_motions(const State& s, int nv) const override;
   std::vector<std::string> output_names() const override { return {"translation_m", "rate_m_s"}; }
   void outputs(const State& s, double* out) const override;  // d·s_j from the start, and its rate

@@ -61,3 +61,11 @@ Eigen::MatrixXd RevoluteJoint::allowed_motions(const State& s, int nv) const {
 }
 
 }  // namespace talus::core
+
+namespace talus::core {
+// a turn about the axis (fixed in body j) through P
+std::optional<TreeJoint> RevoluteJoint::tree_joint(const std::vector<Body>& b) const {
+  const Body& bj = b[static_cast<size_t>(j_)];
+  return TreeJoint{j_, i_, {Screw{initial_vector(bj, uj_.cross(wj_)), initial_point(bj, sPj_), false}}};
+}
+}  // namespace talus::core

@@ -15,6 +15,7 @@ class RevoluteJoint final : public Constraint {
   void gamma(const State& s, Eigen::Ref<Eigen::VectorXd> out) const override;
   std::vector<int> bodies() const override;
   std::vector<Attachment> attachments() const override;
+  std::optional<TreeJoint> tree_joint(const std::vector<Body>& bodies) const override;
   Eigen::MatrixXd allowed_motions(const State& s, int nv) const override;
   // the joint coordinate (core/joint_coordinates.h): angle_deg since the file's configuration, rate_deg_s
   std::vector<std::string> output_names() const override { return {"angle_deg", "rate_deg_s"}; }

@@ -35,3 +35,13 @@ Eigen::MatrixXd SphericalJoint::allowed_motions(const State& s, int nv) const {
 }
 
 }  // namespace talus::core
+
+namespace talus::core {
+// a ball about P (fixed in body j)
+std::optional<TreeJoint> SphericalJoint::tree_joint(const std::vector<Body>& b) const {
+  Screw ball;
+  ball.point = initial_point(b[static_cast<size_t>(j_)], sPj_);
+  ball.ball = true;
+  return TreeJoint{j_, i_, {ball}};
+}
+}  // namespace talus::core

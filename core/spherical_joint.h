@@ -18,6 +18,7 @@ class SphericalJoint final : public Constraint {
   std::vector<int> bodies() const override;
   std::vector<Attachment> attachments() const override;
   Eigen::MatrixXd allowed_motions(const State& s, int nv) const override;
+  std::optional<TreeJoint> tree_joint(const std::vector<Body>& bodies) const override;
 
  private:
   int i_, j_;

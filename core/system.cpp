@@ -74,6 +74,11 @@ void System::assemble(const State& s, Eigen::VectorXd& phi, Eigen::MatrixXd& D, 
   }
 }
 
+void System::update_phi(const State& s) {
+  phi_.resize(nc_);
+  for (size_t c = 0; c < constraints_.size(); ++c) constraints_[c]->phi(s, phi_.segment(rows_[c], constraints_[c]->rows()));
+}
+
 void System::phi_t(const State& s, Eigen::VectorXd& out) const {
   out.setZero(nc_);
   for (size_t c = 0; c < constraints_.size(); ++c)

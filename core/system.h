@@ -39,8 +39,11 @@ class System {
   void add_constraint(std::unique_ptr<Constraint> c);
   void add_force(std::unique_ptr<ForceElement> f);
   void set_baumgarte(double alpha, double beta) { alpha_ = alpha; beta_ = beta; }
+  double baumgarte_alpha() const { return alpha_; }
+  double baumgarte_beta() const { return beta_; }
   // Euler-parameter norm stabilization rate (1/s): ṗ += -k (pᵀp - 1) p; 0 disables it
   void set_euler_stabilization(double k) { k_euler_ = k; }
+  double euler_stabilization() const { return k_euler_; }
   // a pivot of S below rcond × its largest pivot marks a dependent equation
   void set_singularity_threshold(double rcond) { rcond_min_ = rcond; }
   double singularity_threshold() const { return rcond_min_; }
@@ -77,7 +80,9 @@ class System {
   SolveStatus accelerations(const State& s, Eigen::VectorXd& vdot, Eigen::VectorXd& lambda);
   double last_rcond() const { return last_rcond_; }
   int last_rank() const { return last_rank_; }
-  const Eigen::VectorXd& last_phi() const { return phi_; }  // Φ of the last accelerations() call
+  const Eigen::VectorXd& last_phi() const { return phi_; }  // Φ of the last accelerations() or update_phi() call
+  // Φ of every constraint at s into last_phi() (the joint-coordinate formulation's check of its joints)
+  void update_phi(const State& s);
 
   // q̇ (7 nb) from v: ṙ and the Euler-parameter rates, with the norm stabilization
   void coordinate_rates(const double* q, const double* v, double* qdot) const;

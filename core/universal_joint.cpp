@@ -73,3 +73,14 @@ std::vector<Constraint::Attachment> universal_attachments(const UniversalGeometr
 }
 
 }  // namespace talus::core
+
+namespace talus::core {
+// a turn about s_j (fixed in body j) through P_j, then about s_i (fixed in body i) through P_i: the
+// joint's coordinates (core/joint_coordinates.h) counted from the initial configuration
+TreeJoint universal_tree_joint(const UniversalGeometry& g, const std::vector<Body>& b) {
+  const Body &bi = b[static_cast<size_t>(g.i)], &bj = b[static_cast<size_t>(g.j)];
+  return TreeJoint{g.j, g.i, {Screw{initial_vector(bj, g.sj), initial_point(bj, g.sPj), false},
+                              Screw{initial_vector(bi, g.si), initial_point(bi, g.sPi), false}}};
+}
+std::optional<TreeJoint> UniversalJoint::tree_joint(const std::vector<Body>& b) const { return universal_tree_joint(g_, b); }
+}  // namespace talus::core

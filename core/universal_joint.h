@@ -19,6 +19,9 @@ std::vector<Constraint::Attachment> universal_attachments(const UniversalGeometr
 std::vector<std::string> universal_output_names();
 void universal_outputs(const UniversalGeometry& g, const Mat3& Q0, const State& s, double* out);
 Mat3 initial_relative_rotation(const Body& bi, const Body& bj);
+// the tree joint of a (classical or modified) universal joint: turns about s_j through P_j, then
+// about s_i through P_i
+TreeJoint universal_tree_joint(const UniversalGeometry& g, const std::vector<Body>& bodies);
 
 class UniversalJoint final : public Constraint {
  public:
@@ -33,6 +36,7 @@ class UniversalJoint final : public Constraint {
   void gamma(const State& s, Eigen::Ref<Eigen::VectorXd> out) const override;
   std::vector<int> bodies() const override;
   std::vector<Attachment> attachments() const override;
+  std::optional<TreeJoint> tree_joint(const std::vector<Body>& bodies) const override;
   Eigen::MatrixXd allowed_motions(const State& s, int nv) const override;
   const UniversalGeometry& geometry() const { return g_; }
   // the joint coordinates (core/joint_coordinates.h): angle_j_deg about s_j, angle_i_deg about

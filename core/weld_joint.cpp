@@ -33,3 +33,7 @@ void WeldJoint::gamma(const State& s, Eigen::Ref<Eigen::VectorXd> out) const {
 }
 
 }  // namespace talus::core
+
+namespace talus::core {
+std::optional<TreeJoint> WeldJoint::tree_joint(const std::vector<Body>&) const { return TreeJoint{j_, i_, {}}; }
+}  // namespace talus::core

@@ -17,6 +17,7 @@ class WeldJoint final : public Constraint {
   void gamma(const State& s, Eigen::Ref<Eigen::VectorXd> out) const override;
   std::vector<int> bodies() const override { return {i_, j_}; }
   std::vector<Attachment> attachments() const override { return {{"Pj", j_, sPj_, false}, {"Pi", i_, sPi_, false}}; }
+  std::optional<TreeJoint> tree_joint(const std::vector<Body>& bodies) const override;
   Eigen::MatrixXd allowed_motions(const State&, int nv) const override { return Eigen::MatrixXd::Zero(nv, 0); }
 
  private:

@@ -10,9 +10,11 @@
 #include <cstdlib>
 #include <cstring>
 #include <memory>
+#include <optional>
 #include <unordered_set>
 
 #include "io/io.h"
+#include "io/staged_files.h"
 
 namespace talus::io {
 
@@ -163,9 +165,13 @@ Table read_csv(const std::filesystem::path& path) {
     int fd;
     ~Closer() { ::close(fd); }
   } closer{fd};
-  CsvParser parser(path.string());
   struct stat st {};
-  const size_t file_size = (::fstat(fd, &st) == 0 && S_ISREG(st.st_mode)) ? static_cast<size_t>(st.st_size) : 0;
+  const bool regular = ::fstat(fd, &st) == 0 && S_ISREG(st.st_mode);
+  // a file of a staging folder parsed before in this process (a case's series: the findings, then the report)
+  if (regular && staged_files::covers(path))
+    if (std::optional<Table> t = staged_files::table_of(path, st)) return std::move(*t);
+  CsvParser parser(path.string());
+  const size_t file_size = regular ? static_cast<size_t>(st.st_size) : 0;
   size_t lines = 0;
   constexpr size_t kBlock = 1 << 20;
   std::unique_ptr<char[]> buf(new char[kBlock]);
@@ -201,7 +207,9 @@ Table read_csv(const std::filesystem::path& path) {
     }
   }
   if (!carry.empty()) parser.line(carry);
-  return parser.finish();
+  Table table = parser.finish();
+  if (regular) staged_files::remember_table(path, st, table);
+  return table;
 }
 
 int TextTable::column(std::string_view name) const {

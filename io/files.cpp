@@ -1,20 +1,30 @@
-// Checked whole-file writes (tmp + fsync + rename), whole-file reads, SHA-256 (OpenSSL EVP).
+// Checked whole-file writes (tmp + fsync + rename; in a staging folder, tmp + rename with its
+// SHA-256 remembered: io/staged_files.h), whole-file reads, SHA-256 (OpenSSL EVP).
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <cstring>
+#include <exception>
 #include <memory>
+#include <map>
 #include <mutex>
+#include <optional>
 #include <string>
+#include <system_error>
+#include <thread>
+#include <vector>
 
 #include <openssl/evp.h>
 
 #include "io/io.h"
 #include "io/paths.h"
+#include "io/staged_files.h"
+#include "io/threads.h"
 
 namespace fs = std::filesystem;
 
@@ -66,6 +76,173 @@ int write_all(int fd, const char* data, size_t size) {
 
 }  // namespace
 
+// --- staging folders (io/staged_files.h) -------------------------------------------------------
+
+namespace staged_files {
+namespace {
+
+// which file a path names: a file replaced since is another inode, one rewritten differs in size or times
+struct Identity {
+  dev_t dev;
+  ino_t ino;
+  off_t size;
+  struct timespec mtime, ctime;
+};
+Identity identity(const struct stat& st) { return {st.st_dev, st.st_ino, st.st_size, st.st_mtim, st.st_ctim}; }
+bool same_time(const struct timespec& a, const struct timespec& b) { return a.tv_sec == b.tv_sec && a.tv_nsec == b.tv_nsec; }
+bool same(const Identity& a, const Identity& b) {
+  return a.dev == b.dev && a.ino == b.ino && a.size == b.size && same_time(a.mtime, b.mtime) && same_time(a.ctime, b.ctime);
+}
+
+struct Written {
+  Identity file;
+  std::string sha256;
+};
+struct Parsed {
+  Identity file;
+  Table table;
+  size_t bytes;
+};
+
+struct Registry {
+  std::mutex mutex;
+  std::vector<std::string> dirs;            // each with a trailing '/'
+  std::map<std::string, Written> written;   // by path (absolute, normal)
+  std::map<std::string, Parsed> parsed;     // by path (absolute, normal)
+  size_t parsed_bytes = 0;
+};
+Registry& registry() {
+  static Registry r;
+  return r;
+}
+
+std::string key_of(const fs::path& path) { return fs::absolute(path).lexically_normal().string(); }
+
+// forgets what was written under d (with its trailing '/'); the caller holds the lock
+void forget_under(Registry& r, const std::string& d) {
+  for (auto it = r.written.lower_bound(d); it != r.written.end() && it->first.compare(0, d.size(), d) == 0;)
+    it = r.written.erase(it);
+  for (auto it = r.parsed.lower_bound(d); it != r.parsed.end() && it->first.compare(0, d.size(), d) == 0;) {
+    r.parsed_bytes -= it->second.bytes;
+    it = r.parsed.erase(it);
+  }
+}
+
+}  // namespace
+
+void begin(const fs::path& dir) {
+  Registry& r = registry();
+  const std::string d = key_of(dir) + "/";
+  const std::lock_guard<std::mutex> lock(r.mutex);
+  forget_under(r, d);  // a folder of that name earlier in this process is gone (StagedRun removed it)
+  r.dirs.push_back(d);
+}
+
+void end(const fs::path& dir) {
+  Registry& r = registry();
+  const std::string d = key_of(dir) + "/";
+  const std::lock_guard<std::mutex> lock(r.mutex);
+  r.dirs.erase(std::remove(r.dirs.begin(), r.dirs.end(), d), r.dirs.end());
+  forget_under(r, d);
+}
+
+bool covers(const fs::path& path) {
+  Registry& r = registry();
+  {
+    const std::lock_guard<std::mutex> lock(r.mutex);
+    if (r.dirs.empty()) return false;  // no staging folder in this process: no path to normalize
+  }
+  const std::string k = key_of(path);
+  const std::lock_guard<std::mutex> lock(r.mutex);
+  return std::any_of(r.dirs.begin(), r.dirs.end(), [&](const std::string& d) { return k.compare(0, d.size(), d) == 0; });
+}
+
+void remember(const fs::path& path, const struct stat& st, std::string sha256) {
+  Registry& r = registry();
+  const std::string k = key_of(path);
+  const std::lock_guard<std::mutex> lock(r.mutex);
+  r.written[k] = Written{identity(st), std::move(sha256)};
+}
+
+std::optional<std::string> sha256_of(const fs::path& path, const struct stat& st) {
+  Registry& r = registry();
+  const std::string k = key_of(path);
+  const std::lock_guard<std::mutex> lock(r.mutex);
+  const auto it = r.written.find(k);
+  if (it == r.written.end()) return std::nullopt;
+  if (!same(it->second.file, identity(st))) return std::nullopt;
+  return it->second.sha256;
+}
+
+std::optional<Table> table_of(const fs::path& path, const struct stat& st) {
+  Registry& r = registry();
+  const std::string k = key_of(path);
+  const std::lock_guard<std::mutex> lock(r.mutex);
+  const auto it = r.parsed.find(k);
+  if (it == r.parsed.end() || !same(it->second.file, identity(st))) return std::nullopt;
+  return it->second.table;
+}
+
+void remember_table(const fs::path& path, const struct stat& st, const Table& table) {
+  if (!covers(path)) return;
+  size_t bytes = 0;
+  for (const auto& row : table.rows) bytes += row.size() * sizeof(double);
+  Registry& r = registry();
+  const std::string k = key_of(path);
+  const std::lock_guard<std::mutex> lock(r.mutex);
+  if (const auto it = r.parsed.find(k); it != r.parsed.end()) {
+    r.parsed_bytes -= it->second.bytes;
+    r.parsed.erase(it);
+  }
+  if (r.parsed_bytes + bytes > kTableBytes) return;  // bounded: the rest are parsed again when read again
+  r.parsed_bytes += bytes;
+  r.parsed.emplace(k, Parsed{identity(st), table, bytes});
+}
+
+}  // namespace staged_files
+
+namespace {
+
+constexpr size_t kParallelHashBytes = size_t{1} << 20;
+
+// the SHA-256 of `data` computed on a thread of its own (or by get() where none can be started);
+// the thread is always joined, also when the write fails
+class ParallelHash {
+ public:
+  explicit ParallelHash(std::string_view data) : data_(data) {
+    try {
+      thread_ = start_thread([this] {
+        try {
+          sha_ = sha256_hex(data_);
+        } catch (...) {
+          error_ = std::current_exception();
+        }
+      });
+    } catch (const std::system_error&) {
+      // no thread to spare: get() hashes in the calling thread
+    }
+  }
+  ParallelHash(const ParallelHash&) = delete;
+  ParallelHash& operator=(const ParallelHash&) = delete;
+  ~ParallelHash() {
+    if (thread_.joinable()) thread_.join();
+  }
+  std::string get() {
+    if (!thread_.joinable()) return sha256_hex(data_);
+    thread_.join();
+    if (error_) std::rethrow_exception(error_);
+    return std::move(sha_);
+  }
+
+ private:
+  std::string_view data_;
+  std::string sha_;
+  std::exception_ptr error_;
+  std::thread thread_;
+};
+
+}  // namespace
+
 void write_file(const fs::path& path, std::string_view data) {
   ignore_sigxfsz_once();
   if (path.filename().empty()) throw IoError("cannot write " + path.string() + ": not a file name");
@@ -84,8 +261,17 @@ void write_file(const fs::path& path, std::string_view data) {
   const fs::path tmp = dir / tmp_name;
   Fd fd(::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666));
   if (fd.fd < 0) throw_write_error(path, errno);
+  // in a staging folder the file is not fsynced here: StagedRun::commit syncs the whole file
+  // system once, after the file list and before the run is renamed into place (io/staged_files.h);
+  // the SHA-256 for the file list is taken from the bytes in memory instead of reading them back
+  const bool staged = staged_files::covers(path);
+  // a large file is hashed on a second thread while this one hands the bytes to the kernel
+  std::optional<ParallelHash> hash;
+  if (staged && data.size() >= kParallelHashBytes) hash.emplace(data);
   int err = write_all(fd.fd, data.data(), data.size());
-  if (err == 0 && ::fsync(fd.fd) != 0) err = errno;
+  if (err == 0 && !staged && ::fsync(fd.fd) != 0) err = errno;
+  // the writeback starts now, in the background, so that the commit's sync has less to wait for
+  if (err == 0 && staged) ::sync_file_range(fd.fd, 0, 0, SYNC_FILE_RANGE_WRITE);
   int f = fd.release();
   if (::close(f) != 0 && err == 0) err = errno;
   if (err == 0 && ::rename(tmp.c_str(), path.c_str()) != 0) err = errno;
@@ -95,6 +281,11 @@ void write_file(const fs::path& path, std::string_view data) {
   }
   // the folder itself is not fsynced here (that would double the cost of every small file);
   // StagedRun::commit syncs the whole file system once before renaming the run into place
+  if (staged) {
+    std::string sha = hash ? hash->get() : sha256_hex(data);
+    struct stat st {};
+    if (::stat(path.c_str(), &st) == 0) staged_files::remember(path, st, std::move(sha));
+  }
 }
 
 namespace {

@@ -16,7 +16,9 @@ namespace talus::io {
 // --- files -----------------------------------------------------------------
 // writes the whole file (tmp + fsync + rename); any failure (ENOSPC, EFBIG, EACCES) throws IoError naming the path
 // ("cannot write PATH: strerror"); missing parent folders are created; an existing file is
-// replaced only once the new content is complete on disk. SIGXFSZ is ignored from the first call.
+// replaced only once the new content is complete on disk. In a live staging folder the fsync is
+// left to StagedRun::commit's one syncfs for the whole run (io/staged_files.h): a file there is
+// replaced once its new content is completely written. SIGXFSZ is ignored from the first call.
 void write_file(const std::filesystem::path& path, std::string_view data);
 // reads a whole file; missing/unreadable -> MissingInputError naming the path
 std::string read_file(const std::filesystem::path& path);
@@ -96,6 +98,7 @@ class StagedRun {
 
  private:
   std::filesystem::path target_, staging_;
+  int sync_fd_ = -1;  // the staging folder, opened when it is made: commit's syncfs reports every write error since
   bool committed_ = false;
 };
 

@@ -12,10 +12,13 @@
 #include <cstdlib>
 #include <cstring>
 #include <map>
+#include <utility>
+#include <optional>
 
 #include "io/file_list.h"
 #include "io/io.h"
 #include "io/paths.h"
+#include "io/staged_files.h"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -53,6 +56,17 @@ std::vector<std::string> list_files(const fs::path& dir) {
   return out;
 }
 
+// {"path", "size", "sha256"} of dir/rel; the SHA-256 that write_file took of the bytes it wrote
+// when the file is still that one (in a staging folder: io/staged_files.h), else read from disk
+json file_entry(const fs::path& dir, const std::string& rel) {
+  const fs::path p = dir / rel;
+  struct stat st {};
+  if (::stat(p.c_str(), &st) != 0) throw MissingInputError("cannot read " + p.string() + ": " + std::strerror(errno));
+  std::optional<std::string> sha = staged_files::sha256_of(p, st);
+  if (!sha) sha = sha256_file(p);
+  return {{"path", rel}, {"size", static_cast<std::uintmax_t>(st.st_size)}, {"sha256", *sha}};
+}
+
 bool pid_alive(long pid) { return pid > 0 && (::kill(static_cast<pid_t>(pid), 0) == 0 || errno == EPERM); }
 
 }  // namespace
@@ -79,17 +93,32 @@ StagedRun::StagedRun(fs::path target) : target_(normalized_target(target)) {
   if (::mkdir(staging_.c_str(), 0777) != 0)
     throw CantCreateError("cannot create output folder " + target_.string() + ": cannot create " +
                           staging_.string() + ": " + std::strerror(errno));
+  // the descriptor commit() syncs through, opened now: syncfs reports a write error of the file
+  // system that happened after the descriptor was opened (Linux >= 5.8), so none of the run's
+  // writeback is missed although its files are not fsynced one by one (io/staged_files.h)
+  sync_fd_ = ::open(staging_.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (sync_fd_ < 0) {
+    const int err = errno;
+    fs::remove_all(staging_, ec);
+    throw CantCreateError("cannot create output folder " + target_.string() + ": cannot open " + staging_.string() +
+                          ": " + std::strerror(err));
+  }
+  staged_files::begin(staging_);  // its files are synced at commit, all at once (io/staged_files.h)
   try {
     write_file(staging_ / kMarker,
                "talus is writing this run (pid " + std::to_string(::getpid()) +
                    "); it is not a complete run folder\n");
   } catch (const IoError& e) {
+    staged_files::end(staging_);
+    ::close(std::exchange(sync_fd_, -1));
     fs::remove_all(staging_, ec);
     throw CantCreateError("cannot create output folder " + target_.string() + ": " + e.what());
   }
 }
 
 StagedRun::~StagedRun() {
+  staged_files::end(staging_);
+  if (sync_fd_ >= 0) ::close(sync_fd_);
   if (committed_) return;
   std::error_code ec;
   fs::remove_all(staging_, ec);
@@ -108,17 +137,20 @@ void StagedRun::commit() {
   if (::unlink((staging_ / kMarker).c_str()) != 0 && errno != ENOENT)
     fail("cannot remove " + (staging_ / kMarker).string(), errno);
   write_file_list(staging_);
-  // every file was fsynced by write_file; syncfs also makes the folder entries durable, so the
-  // run that is renamed into place survives a power loss as a whole, and reports late write
-  // errors (Linux >= 5.8) before anything is renamed
+  // the one sync of the run: write_file does not fsync the files of a staging folder (nor does
+  // the video encoder), so syncfs writes back and waits for every file and folder entry of the
+  // run, the file list included; the run that is renamed into place then survives a power loss
+  // as a whole, and a write error since the staging folder was made (Linux >= 5.8: syncfs
+  // through the descriptor opened then) is reported before anything is renamed.
+  // One syncfs costs less than an fsync per file, each of which waits for a journal commit
+  // (io/staged_files.h; README "Design notes: a light start")
   {
-    const int fd = ::open(staging_.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-    if (fd < 0) fail("cannot open " + staging_.string(), errno);
-    const int rc = ::syncfs(fd);
+    const int rc = ::syncfs(sync_fd_);
     const int err = errno;
-    ::close(fd);
+    ::close(std::exchange(sync_fd_, -1));
     if (rc != 0) fail("cannot sync " + staging_.string(), err);
   }
+  staged_files::end(staging_);  // what follows writes no file of the run
 
   std::error_code ec;
   if (interrupted()) throw InterruptedError("interrupted; the previous contents of " + target_.string() + " are untouched");
@@ -230,11 +262,7 @@ void write_file_list(const fs::path& dir) {
   json files = json::array();
   for (const std::string& rel : list_files(dir)) {
     if (rel == "manifest.json") continue;
-    const fs::path p = dir / rel;
-    std::error_code ec;
-    const auto size = fs::file_size(p, ec);
-    if (ec) throw MissingInputError("cannot read " + p.string() + ": " + ec.message());
-    files.push_back({{"path", rel}, {"size", size}, {"sha256", sha256_file(p)}});
+    files.push_back(file_entry(dir, rel));
   }
   root["files"] = std::move(files);
   std::string text;
@@ -258,11 +286,7 @@ void refresh_file_list(const fs::path& dir, const std::function<bool(const std::
   }
   for (const std::string& rel : list_files(dir)) {
     if (rel == "manifest.json" || !rewritten(rel)) continue;
-    const fs::path p = dir / rel;
-    std::error_code ec;
-    const auto size = fs::file_size(p, ec);
-    if (ec) throw MissingInputError("cannot read " + p.string() + ": " + ec.message());
-    entries[rel] = {{"path", rel}, {"size", size}, {"sha256", sha256_file(p)}};
+    entries[rel] = file_entry(dir, rel);
   }
   json files = json::array();
   for (auto& [rel, e] : entries) files.push_back(std::move(e));

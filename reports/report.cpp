@@ -7,8 +7,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <exception>
 #include <map>
 #include <string>
+#include <system_error>
+#include <thread>
 #include <vector>
 
 #include <kainjow/mustache.hpp>
@@ -16,6 +19,7 @@
 #include "io/errors.h"
 #include "io/io.h"
 #include "io/run_folder.h"
+#include "io/threads.h"
 #include "reports/figures.h"
 #include "reports/run_data.h"
 #include "reports/sensitivity.h"
@@ -692,6 +696,46 @@ void provenance_data(const RunData& run, mu::data& root) {
   root.set("has_notes", !run.notes.empty());
 }
 
+// the figures' CSV tables (figures/<id>.csv), formatted on a thread of their own while the
+// calling thread draws the figures and fills the page (in the calling thread where no thread can
+// be started): the same texts either way
+class FigureTables {
+ public:
+  explicit FigureTables(const std::vector<FigureSpec>& figs) : figs_(figs), csv_(figs.size()) {
+    try {
+      thread_ = io::start_thread([this] {
+        try {
+          format();
+        } catch (...) {
+          error_ = std::current_exception();
+        }
+      });
+    } catch (const std::system_error&) {
+      format();
+    }
+  }
+  FigureTables(const FigureTables&) = delete;
+  FigureTables& operator=(const FigureTables&) = delete;
+  ~FigureTables() {
+    if (thread_.joinable()) thread_.join();
+  }
+  // every table, by the figure's index; rethrows what stopped the formatting
+  std::vector<std::string> take() {
+    if (thread_.joinable()) thread_.join();
+    if (error_) std::rethrow_exception(error_);
+    return std::move(csv_);
+  }
+
+ private:
+  void format() {
+    for (size_t i = 0; i < figs_.size(); ++i) csv_[i] = svg::render_csv(figs_[i].fig);
+  }
+  const std::vector<FigureSpec>& figs_;
+  std::vector<std::string> csv_;
+  std::exception_ptr error_;
+  std::thread thread_;
+};
+
 Built build(const RunData& run) {
   Built out;
   mu::data root;
@@ -710,6 +754,8 @@ Built build(const RunData& run) {
   // figures
   std::vector<FigureSpec> figs = build_figures(run);
   for (FigureSpec& f : sensitivity::figures(run)) figs.push_back(std::move(f));  // each sweep's (docs/sweeps.md)
+  FigureTables tables(figs);  // figs is not changed below
+  std::vector<std::pair<size_t, size_t>> table_files;  // (index in out.files, figure's index)
   mu::list sections, toc;
   {
     mu::data t;
@@ -751,7 +797,8 @@ Built build(const RunData& run) {
       ch.set("label", label + " " + f.heading);
       children.push_back(ch);
       out.files.emplace_back(svg_rel, svg::render_svg(f.fig));
-      out.files.emplace_back(csv_rel, svg::render_csv(f.fig));
+      table_files.emplace_back(out.files.size(), static_cast<size_t>(&f - figs.data()));
+      out.files.emplace_back(csv_rel, std::string());  // its text: FigureTables
     }
     mu::data sec;
     sec.set("id", s.id);
@@ -831,6 +878,8 @@ Built build(const RunData& run) {
   std::string html = tmpl.render(root);
   if (!tmpl.is_valid()) throw Error("reports/templates/index.html.mustache: " + tmpl.error_message());
   out.files.emplace_back("index.html", std::move(html));
+  std::vector<std::string> csv = tables.take();
+  for (const auto& [file, fig] : table_files) out.files[file].second = csv[fig];
   return out;
 }
 

@@ -6,6 +6,7 @@
 #include <map>
 #include <set>
 
+#include "core/joint_space.h"
 #include "runner/claims.h"
 #include "io/paths.h"
 #include "runner/model.h"
@@ -24,7 +25,7 @@ void read_settings(ObjectReader& r, CaseSpec& c, std::vector<std::pair<std::stri
   if (auto s = r.number("report_step_s", false, 0.0, 1e6, true)) c.report_step_s = *s;
   if (const json* sv = r.object("solver", false)) {
     ObjectReader s(r.doc(), *sv, r.path("solver"), r.errors(),
-                   {"method", "rtol", "atol", "max_order", "max_steps", "max_step_s", "initial_step_s", "baumgarte_alpha",
+                   {"method", "coordinates", "rtol", "atol", "max_order", "max_steps", "max_step_s", "initial_step_s", "baumgarte_alpha",
                     "baumgarte_beta", "euler_stabilization_per_s", "krylov_max_dim"});
     if (auto m = s.string("method", false)) {
       // the integration method (core/cvode_integrator.h; README "Integration methods")
@@ -35,6 +36,17 @@ void read_settings(ObjectReader& r, CaseSpec& c, std::vector<std::pair<std::stri
         if (*m == core::method_name(k)) { c.solver.method = k; found = true; }
       }
       if (!found) s.error("method", "one of " + names, s.get("method"));
+    }
+    if (auto m = s.string("coordinates", false)) {
+      // the formulation (core/cvode_integrator.h, core/joint_space.h; README "Integration methods")
+      c.coordinates_where = s.where("coordinates");
+      bool found = false;
+      std::string names;
+      for (auto k : core::kCoordinates) {
+        names += (names.empty() ? "\"" : ", \"") + std::string(core::coordinates_name(k)) + "\"";
+        if (*m == core::coordinates_name(k)) { c.solver.coordinates = k; found = true; }
+      }
+      if (!found) s.error("coordinates", "one of " + names, s.get("coordinates"));
     }
     if (auto x = s.number("rtol", false, 1e-15, 1.0)) c.solver.rtol = *x;
     if (auto x = s.number("atol", false, 1e-15, 1.0)) c.solver.atol = *x;
@@ -240,7 +252,16 @@ Experiment load_experiment(const std::filesystem::path& file) {
     }
     if (!overrides_ok) return false;
     Errors model_errors;
-    build_model(ex.model_doc, cs.model, model_errors);
+    const auto built = build_model(ex.model_doc, cs.model, model_errors);
+    if (model_errors.empty() && built && cs.solver.coordinates == core::Coordinates::kJoint) {
+      // the joint-coordinate formulation needs a tree of joints with screws: refused before any work
+      try {
+        core::JointSpace tree(*built->system);
+      } catch (const std::invalid_argument& e) {
+        errors.add(cs.coordinates_where + ": \"coordinates\": \"joint\": " + e.what() + " (case " + cs.dir() + ")");
+        return false;
+      }
+    }
     if (model_errors.empty()) return true;
     std::string text;
     for (const std::string& m : model_errors.messages())

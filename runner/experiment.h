@@ -19,6 +19,7 @@ struct CaseSpec {
   double horizon_s = 5.0;
   double report_step_s = 1e-3;
   core::SolverSettings solver;
+  std::string coordinates_where;      // file:line:col of the "coordinates" that set solver.coordinates
   double baumgarte_alpha = 5.0, baumgarte_beta = 5.0;
   double euler_stabilization = 100.0;  // 1/s
   json model;                         // the model object after this case's overrides

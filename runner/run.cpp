@@ -86,6 +86,8 @@ json case_entry(const CaseSpec& c, const CaseResult& r, size_t index) {
             {"counters", counters_json(r.counters)}, {"wall_s", r.wall_s},
             {"max_constraint_norm", r.max_constraint_norm}, {"energy_drift", r.energy_drift},
             {"euler_norm_drift", r.euler_norm_drift}, {"euler_norm_max_dev", r.euler_norm_max_dev}, {"rows", r.rows}};
+  if (c.solver.coordinates == core::Coordinates::kJoint)
+    e["solver"]["coordinates"] = "joint coordinates of the tree of joints (docs/equations.md, \"Joint-coordinate formulation\")";
   if (!r.ok) e["error"] = r.error;
   if (!r.initial_assembly.is_null()) e["initial_assembly"] = r.initial_assembly;
   if (!r.mobility.is_null()) e["mobility"] = r.mobility;

@@ -5,11 +5,17 @@
 #include <cstdio>
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
 #include <cstddef>
+#include <deque>
+#include <exception>
+#include <mutex>
 #include <numbers>
 #include <optional>
+#include <thread>
 
 #include "io/io.h"
+#include "io/threads.h"
 #include "runner/model.h"
 
 namespace talus::runner {
@@ -20,8 +26,12 @@ namespace {
 void put(std::string& out, double v) {
   char buf[32];
   auto r = std::to_chars(buf, buf + sizeof buf, v);
-  out.append(buf, r.ptr);
+  out.append(buf, static_cast<size_t>(r.ptr - buf));
 }
+
+// the same into a buffer with room for it (kNumberChars at least): returns the end
+constexpr size_t kNumberChars = 32;  // the shortest form of a double takes at most 24
+char* put(char* at, double v) { return std::to_chars(at, at + kNumberChars, v).ptr; }
 
 // the headers of timeseries.sto and coordinates.mot (OpenSim's storage format) for `rows` rows
 std::string sto_header(long rows, const std::vector<std::string>& cols) {
@@ -36,6 +46,171 @@ std::string mot_header(long rows, const std::vector<std::pair<size_t, std::strin
   for (const auto& [k, name] : coords) mot += "\t" + name;
   return mot + "\n";
 }
+
+// The texts of the output rows (timeseries.csv, timeseries.sto, coordinates.mot, poses.csv), made
+// from the rows' numbers. The integration hands over the numbers of each row (the time-series
+// values, then poses.csv's) and goes on; a thread of its own formats them in blocks, so that on a
+// machine with a core to spare the text, most of the cost of an output row, takes no wall time
+// (README "Design notes: a light start"). Where no thread can be started (or there is one core)
+// the blocks are formatted in the calling thread. Either way the texts are the same, byte for
+// byte: the rows are formatted in order, each value once in its shortest form (std::to_chars).
+class RowTexts {
+ public:
+  RowTexts(CaseResult& res, size_t ncols, size_t npose, std::vector<std::pair<size_t, std::string>> coords)
+      : res_(res), ncols_(ncols), width_(ncols + npose), coords_(std::move(coords)),
+        line_(ncols * (kNumberChars + 1) + 1), field_(ncols + 1), pose_line_(npose * (kNumberChars + 1) + 1) {
+    current_ = new_block();
+    if (std::thread::hardware_concurrency() > 1) {
+      try {
+        thread_ = io::start_thread([this] { run(); });
+      } catch (const std::system_error&) {
+        // no thread to spare: the calling thread formats the rows
+      }
+    }
+  }
+  RowTexts(const RowTexts&) = delete;
+  RowTexts& operator=(const RowTexts&) = delete;
+  ~RowTexts() {
+    try {
+      finish();
+    } catch (...) {  // unwinding already: the exception that ends the case is the one reported
+    }
+  }
+
+  // room for the next row's numbers: the time-series values, then poses.csv's
+  double* row() { return current_.data() + rows_ * width_; }
+  // the row's numbers are in place
+  void done_row() {
+    if (++rows_ == kBlockRows) hand_over();
+  }
+  // every row handed over is formatted, the thread is gone; rethrows what stopped the formatting
+  void finish() {
+    if (finished_) return;
+    finished_ = true;
+    hand_over();
+    if (thread_.joinable()) {
+      {
+        const std::lock_guard<std::mutex> lock(mutex_);
+        closed_ = true;
+      }
+      cv_.notify_all();
+      thread_.join();
+    }
+    if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
+  }
+
+ private:
+  static constexpr size_t kBlockRows = 128, kMaxBlocks = 8;
+  struct Block {
+    std::vector<double> numbers;
+    size_t rows = 0;
+  };
+
+  std::vector<double> new_block() const { return std::vector<double>(kBlockRows * width_); }
+
+  // the current block goes to the thread (or is formatted here); the next one is a free block
+  void hand_over() {
+    if (rows_ == 0) return;
+    if (!thread_.joinable()) {
+      format(current_.data(), rows_);
+      rows_ = 0;
+      return;
+    }
+    std::unique_lock<std::mutex> lock(mutex_);
+    full_.push_back(Block{std::move(current_), rows_});
+    rows_ = 0;
+    cv_.notify_all();
+    // at most kMaxBlocks in flight: the numbers waiting for their text stay bounded
+    cv_.wait(lock, [&] { return !free_.empty() || blocks_ < kMaxBlocks; });
+    if (!free_.empty()) {
+      current_ = std::move(free_.back());
+      free_.pop_back();
+    } else {
+      ++blocks_;
+      lock.unlock();
+      current_ = new_block();
+    }
+  }
+
+  void run() {
+    for (;;) {
+      Block b;
+      {
+        std::unique_lock<std::mutex> lock(mutex_);
+        cv_.wait(lock, [&] { return !full_.empty() || closed_; });
+        if (full_.empty()) return;
+        b = std::move(full_.front());
+        full_.pop_front();
+      }
+      if (!error_) {
+        try {
+          format(b.numbers.data(), b.rows);
+        } catch (...) {  // out of memory: reported by finish(); the blocks are still taken
+          error_ = std::current_exception();
+        }
+      }
+      {
+        const std::lock_guard<std::mutex> lock(mutex_);
+        free_.push_back(std::move(b.numbers));
+      }
+      cv_.notify_all();
+    }
+  }
+
+  // each value formatted once: the .csv row, the .sto row (the same texts, tab-separated; angles
+  // are already in degrees) and the .mot row (the coordinates' texts) are cut from it
+  void format(const double* numbers, size_t rows) {
+    const size_t nposes = width_ - ncols_;
+    for (size_t r = 0; r < rows; ++r, numbers += width_) {
+      char* const l0 = line_.data();
+      char* e = l0;
+      for (size_t k = 0; k < ncols_; ++k) {
+        if (k) *e++ = ',';
+        field_[k] = static_cast<size_t>(e - l0);
+        e = put(e, numbers[k]);
+      }
+      field_[ncols_] = static_cast<size_t>(e - l0) + 1;
+      *e++ = '\n';
+      const size_t len = static_cast<size_t>(e - l0);
+      res_.timeseries_csv.append(l0, len);
+      const size_t at = res_.timeseries_sto.size();
+      res_.timeseries_sto.append(l0, len);
+      for (size_t k = 1; k < ncols_; ++k) res_.timeseries_sto[at + field_[k] - 1] = '\t';  // the separators
+      res_.coordinates_mot.append(l0, field_[1] - 1);  // t
+      for (const auto& [k, name] : coords_) {
+        res_.coordinates_mot += '\t';
+        res_.coordinates_mot.append(l0 + field_[k], field_[k + 1] - 1 - field_[k]);
+      }
+      res_.coordinates_mot += '\n';
+      char* const p0 = pose_line_.data();
+      char* p = p0;
+      for (size_t k = 0; k < nposes; ++k) {
+        if (k) *p++ = ',';
+        p = put(p, numbers[ncols_ + k]);
+      }
+      *p++ = '\n';
+      res_.poses_csv.append(p0, static_cast<size_t>(p - p0));
+    }
+  }
+
+  CaseResult& res_;  // its four texts are this object's until finish()
+  const size_t ncols_, width_;
+  const std::vector<std::pair<size_t, std::string>> coords_;
+  std::vector<char> line_;              // one row's time-series text with its newline (the formatter's)
+  std::vector<size_t> field_;           // where each value's text starts in line_ (and its end)
+  std::vector<char> pose_line_;         // one row's poses.csv text with its newline
+  std::vector<double> current_;         // the block being filled (the caller's)
+  size_t rows_ = 0;                     // rows in it
+  bool finished_ = false;
+  std::thread thread_;
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  std::deque<Block> full_;                    // handed over, waiting for their text
+  std::vector<std::vector<double>> free_;     // formatted, to be filled again
+  size_t blocks_ = 1;                         // blocks allocated (the caller's included)
+  bool closed_ = false;                       // no more blocks
+  std::exception_ptr error_;
+};
 
 }  // namespace
 
@@ -100,6 +275,7 @@ CaseResult run_case(const CaseSpec& spec, const io::JsonDoc& model_doc, bool out
     return res;
   }
   std::optional<core::CvodeIntegrator> integ;
+  std::optional<RowTexts> texts;  // the rows' texts, made while the integration goes on
   size_t sto_header_size = 0, mot_header_size = 0;  // the headers written ahead of the rows, for planned_rows
   long planned_rows = -1;
   try {
@@ -126,14 +302,12 @@ CaseResult run_case(const CaseSpec& spec, const io::JsonDoc& model_doc, bool out
       force_outputs.push_back(sys.forces()[f]->output_names().size());
       force_slots.push_back(sys.work_slot(f));
     }
-    std::string line;                // one row of timeseries.csv, without its newline
-    std::vector<size_t> field(cols.size() + 1);  // where each value's text starts in it (and its end)
     core::State s;
     double e0_total = 0.0, e0_mech = 0.0, max_balance = 0.0, energy_scale = 0.0;
 
     // one output row at the integrator's current state
     auto row = [&](double t, const double* y, bool first) {
-      integ->rhs(t, y, ydot.data());  // accelerations, and Φ as a by-product
+      integ->output_rates(ydot.data());  // accelerations, and Φ as a by-product
       core::make_state(sys.nb(), y, y + nq, t, s);
       const double cn = sys.last_phi().size() ? sys.last_phi().norm() : 0.0;
       const double kin = sys.kinetic_energy(s);
@@ -176,37 +350,20 @@ CaseResult run_case(const CaseSpec& spec, const io::JsonDoc& model_doc, bool out
       }
       if (table) table->rows.push_back(vals);
       if (!text) return;
-      // each value formatted once: the .csv row, the .sto row (the same texts, tab-separated; angles
-      // are already in degrees) and the .mot row (the coordinates' texts) are cut from it
-      line.clear();
-      for (size_t k = 0; k < cols.size(); ++k) {
-        if (k) line += ',';
-        field[k] = line.size();
-        put(line, vals[k]);
-      }
-      field[cols.size()] = line.size() + 1;
-      res.timeseries_csv += line;
-      res.timeseries_csv += '\n';
-      const size_t at = res.timeseries_sto.size();
-      res.timeseries_sto += line;
-      std::replace(res.timeseries_sto.begin() + static_cast<std::ptrdiff_t>(at), res.timeseries_sto.end(), ',', '\t');
-      res.timeseries_sto += '\n';
-      res.coordinates_mot.append(line, 0, field[1] - 1);  // t
-      for (const auto& [k, name] : coords) {
-        res.coordinates_mot += '\t';
-        res.coordinates_mot.append(line, field[k], field[k + 1] - 1 - field[k]);
-      }
-      res.coordinates_mot += '\n';
-      put(res.poses_csv, t);
+      double* const numbers = texts->row();  // the row's texts are made from these (RowTexts)
+      std::copy(vals.begin(), vals.end(), numbers);
+      double* q = numbers + vals.size();
+      *q++ = t;
       for (int k = 0; k < sys.nb(); ++k) {
-        for (int q = 0; q < 7; ++q) { res.poses_csv += ','; put(res.poses_csv, q < 3 ? s[k].r(q) : s[k].p(q - 3)); }
+        for (int i = 0; i < 3; ++i) *q++ = s[k].r(i);
+        for (int i = 0; i < 4; ++i) *q++ = s[k].p(i);
       }
       for (const auto& at : attachments) {
         const core::BodyState& bb = s[at.body];
         const Eigen::Vector3d v = at.axis ? Eigen::Vector3d(bb.A * at.local) : bb.point(at.local);
-        for (int q = 0; q < 3; ++q) { res.poses_csv += ','; put(res.poses_csv, v(q)); }
+        for (int i = 0; i < 3; ++i) *q++ = v(i);
       }
-      res.poses_csv += '\n';
+      texts->done_row();
     };
 
     if (table) {
@@ -236,6 +393,7 @@ CaseResult run_case(const CaseSpec& spec, const io::JsonDoc& model_doc, bool out
       sto_header_size = (res.timeseries_sto = sto_header(steps + 1, cols)).size();
       mot_header_size = (res.coordinates_mot = mot_header(steps + 1, coords)).size();
       planned_rows = steps + 1;
+      texts.emplace(res, cols.size(), 1 + 7 * static_cast<size_t>(sys.nb()) + 3 * attachments.size(), coords);
     }
     row(0.0, integ->y(), true);
     if (outputs) {
@@ -279,6 +437,7 @@ CaseResult run_case(const CaseSpec& spec, const io::JsonDoc& model_doc, bool out
                    " evaluations of the accelerations: look for parallel or zero joint axes, redundant joints, or masses "
                    "and inertias too small for the solver tolerances)";
   }
+  if (texts) texts->finish();  // every row's text is in res (also those of a failed case)
   res.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (progress) { progress->t = res.ok ? horizon_s : progress->t.load(); progress->state = res.ok ? 2 : 3; }
   if (outputs && text && planned_rows >= 0 && !(res.ok && res.rows == planned_rows)) {

@@ -29,8 +29,13 @@ cmake -S "$root" -B "$build" -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang
   { cat "$build/configure.log" >&2; echo "sanitizers: configure failed" >&2; exit 1; }
 cmake --build "$build" -j"$jobs"
 built=$(date +%s)
-# a report ends the program with an error (halt_on_error, -fno-sanitize-recover); leaks count
-export ASAN_OPTIONS="halt_on_error=1:abort_on_error=0:detect_leaks=1:strict_string_checks=1:check_initialization_order=1${ASAN_OPTIONS:+:$ASAN_OPTIONS}"
+# a report ends the program with an error (halt_on_error, -fno-sanitize-recover); leaks count.
+# intercept_tls_get_addr=0: the sanitizer runtime of clang up to 16 (Debian 12 has 14) takes a dynamic TLS
+# block whose start lies 16 bytes into a page for a pre-2.25 glibc header and reads the words
+# before it as a block's address and size; where a block lands there by chance, LeakSanitizer's
+# stop-the-world tracer segfaults at exit ("Tracer caught signal 11", no leak reported), seen once
+# in a talus run that renders (Mesa, LLVM and libav hold dynamic TLS, the report's threads more)
+export ASAN_OPTIONS="halt_on_error=1:abort_on_error=0:detect_leaks=1:strict_string_checks=1:check_initialization_order=1:intercept_tls_get_addr=0${ASAN_OPTIONS:+:$ASAN_OPTIONS}"
 export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1${UBSAN_OPTIONS:+:$UBSAN_OPTIONS}"
 export LSAN_OPTIONS="suppressions=$root/scripts/lsan.supp${LSAN_OPTIONS:+:$LSAN_OPTIONS}"
 # libraries stay loaded until exit, so that the leak scan sees what their globals point at

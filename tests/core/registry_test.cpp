@@ -15,6 +15,7 @@
 #include <gtest/gtest.h>
 
 #include "core/assembly.h"
+#include "core/joint_space.h"
 #include "runner/elements.h"
 #include "runner/model.h"
 #include "test_support.h"
@@ -212,6 +213,111 @@ TEST(Registry, AllowedMotionsSpanTheNullSpaceOfD) {
       EXPECT_EQ(rank_of(E), nullity) << t.name << ": the allowed motions do not span the null space of D";
     }
   }
+}
+
+// Every joint type with screws (Constraint::tree_joint) in the joint-coordinate formulation
+// (core/joint_space.h), rooted at the ground by a ground_fixed on its other body: as many screws as
+// degrees of freedom; at random coordinates, rates and times the bodies' state keeps the joint's Φ
+// at 0 and D v at 0; the Cartesian velocities and accelerations are the central differences of the
+// positions and velocities along the motion; and the accelerations equal those of the Cartesian
+// formulation (System::accelerations, the same equations in another form). A type without screws is
+// refused by the formulation, naming the body it leaves unreached.
+TEST(Registry, TreeJointsMoveAsTheirEquationsAllow) {
+  int with_screws = 0;
+  for (const auto& t : runner::joint_types()) {
+    const auto m1 = joint_model(t);
+    const std::optional<core::TreeJoint> tj = m1.system->constraints()[0]->tree_joint(m1.system->bodies());
+    json model = normalized_bodies(two_body_model());
+    json j = t.example;
+    j["name"] = "j";
+    j["type"] = t.name;
+    model["joints"].push_back(j);
+    const int child = tj ? tj->child : m1.system->constraints()[0]->bodies()[0];
+    const int root = tj && tj->parent >= 0 ? tj->parent : 1 - child;
+    model["joints"].push_back({{"name", "g"}, {"type", "ground_fixed"}, {"body", model["bodies"][root]["name"]}});
+    if (tj && tj->parent < 0) model["joints"].back()["body"] = model["bodies"][1 - child]["name"];
+    std::string msg;
+    auto built = build(model, &msg);
+    ASSERT_TRUE(built) << t.name << ": " << msg;
+    core::System& sys = *built->system;
+    if (!tj) {
+      try {
+        core::JointSpace js(sys);
+        // a spherical joint, a driver or a lock between bodies the tree reaches is a loop equation;
+        // here the joint is the only path to its body, so the formulation must refuse
+        ADD_FAILURE() << t.name << ": a joint without screws was taken as the only path to a body";
+      } catch (const std::invalid_argument& e) {
+        EXPECT_NE(std::string(e.what()).find("body '"), std::string::npos) << e.what();
+      }
+      continue;
+    }
+    ++with_screws;
+    int dof = 0;
+    for (const core::Screw& sc : tj->screws) dof += sc.dof();
+    ASSERT_EQ(dof, t.dof) << t.name;
+    core::JointSpace js(sys);
+    ASSERT_EQ(js.n(), t.dof) << t.name;
+    ASSERT_EQ(js.loop_rows(), 0) << t.name;
+    const core::Constraint& c = *sys.constraints()[0];
+    std::mt19937 rng(5);
+    std::normal_distribution<double> nd(0.0, 1.0);
+    for (int trial = 0; trial < 10; ++trial) {
+      const int n = js.n(), nq = js.nq();
+      Eigen::VectorXd th(nq), u(n), ud(n);
+      // random angles and slides; a ball's Euler parameters a random unit vector (nq > n only there)
+      for (int k = 0; k < nq; ++k) th(k) = 0.8 * nd(rng);
+      if (nq > n) th.normalize();
+      for (int k = 0; k < n; ++k) u(k) = 2.0 * nd(rng);
+      const double t0 = 0.3 * trial;
+      Eigen::VectorXd vdot;
+      ASSERT_EQ(js.accelerations(t0, th.data(), u.data(), ud.data(), &vdot), core::SolveStatus::kOk) << t.name;
+      const core::State s = js.last_state();
+      Eigen::VectorXd phi(c.rows()), v(12);
+      c.phi(s, phi);
+      EXPECT_LE(phi.norm(), 1e-12) << t.name << " trial " << trial;
+      for (int k = 0; k < 2; ++k) { v.segment<3>(6 * k) = s[k].rd; v.segment<3>(6 * k + 3) = s[k].w; }
+      Eigen::MatrixXd D = Eigen::MatrixXd::Zero(c.rows(), 12);
+      c.jacobian(s, D);
+      EXPECT_LE((D * v).norm(), 1e-12 * std::max(1.0, v.norm())) << t.name << " trial " << trial;
+      // along u(τ) = u + u̇ τ, θ(τ) from θ̇ = rates(θ, u(τ)) (RK4, 8 steps: exact to rounding here)
+      const double h = 1e-5;
+      auto at = [&](double tau) {
+        Eigen::VectorXd a = th, k1(nq), k2(nq), k3(nq), k4(nq);
+        const int steps = 8;
+        const double dt = tau / steps;
+        auto rates = [&](const Eigen::VectorXd& x, double s, Eigen::VectorXd& out) {
+          const Eigen::VectorXd us = u + ud * s;
+          js.coordinate_rates(x.data(), us.data(), out.data());
+        };
+        for (int k = 0; k < steps; ++k) {
+          const double s = k * dt;
+          rates(a, s, k1);
+          rates(a + 0.5 * dt * k1, s + 0.5 * dt, k2);
+          rates(a + 0.5 * dt * k2, s + 0.5 * dt, k3);
+          rates(a + dt * k3, s + dt, k4);
+          a += dt / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+        }
+        const Eigen::VectorXd b = u + ud * tau;
+        core::State x;
+        js.state(a.data(), b.data(), t0 + tau, x);
+        return x;
+      };
+      const core::State sp = at(h), sm = at(-h);
+      for (int k = 0; k < 2; ++k) {
+        const Vec3 rd = (sp[k].r - sm[k].r) / (2 * h), rdd = (sp[k].rd - sm[k].rd) / (2 * h), wd = (sp[k].w - sm[k].w) / (2 * h);
+        const Mat3 Ad = (sp[k].A - sm[k].A) / (2 * h);
+        EXPECT_LE((rd - s[k].rd).norm(), 1e-7 * std::max(1.0, rd.norm())) << t.name << " body " << k;
+        EXPECT_LE((Ad - core::skew(s[k].w) * s[k].A).norm(), 1e-7 * std::max(1.0, s[k].w.norm())) << t.name << " body " << k;
+        EXPECT_LE((rdd - vdot.segment<3>(6 * k)).norm(), 1e-6 * std::max(1.0, rdd.norm())) << t.name << " body " << k;
+        EXPECT_LE((wd - vdot.segment<3>(6 * k + 3)).norm(), 1e-6 * std::max(1.0, wd.norm())) << t.name << " body " << k;
+      }
+      // the Cartesian formulation at the same state
+      Eigen::VectorXd vdot_c, lambda;
+      ASSERT_EQ(sys.accelerations(s, vdot_c, lambda), core::SolveStatus::kOk) << t.name;
+      EXPECT_LE((vdot_c - vdot).norm(), 1e-9 * std::max(1.0, vdot.norm())) << t.name << " trial " << trial;
+    }
+  }
+  EXPECT_GE(with_screws, 8);  // ground_fixed, weld, revolute, prismatic, cylindrical, universal, modified_universal, spherical
 }
 
 // the example's points and axes re-expressed in the frames of the bodies their keys name

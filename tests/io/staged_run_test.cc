@@ -3,9 +3,12 @@
 #include <signal.h>
 #include <sys/stat.h>
 
+#include <fstream>
+
 #include <gtest/gtest.h>
 
 #include "io/paths.h"
+#include "io/staged_files.h"
 #include "tests/io/test_util.h"
 
 namespace talus::io {
@@ -224,6 +227,108 @@ TEST(StagedRun, TwoRenameCommitReplacesAnExistingFolder) {
   EXPECT_EQ(JsonDoc::load(d / "run/manifest.json").root()["tag"], "new");
   EXPECT_EQ(test::entries(d.path), std::vector<std::string>{"run"});
   EXPECT_TRUE(verify_run(d / "run"));
+}
+
+// the files of a staging folder: not fsynced one by one (the commit's syncfs covers them), their
+// SHA-256 taken from the bytes written (io/staged_files.h)
+TEST(StagedRun, OnlyTheStagingFolderIsCoveredAndOnlyWhileItIsStaged) {
+  ScratchDir d;
+  fs::path staging;
+  {
+    StagedRun run(d / "run");
+    staging = run.dir();
+    EXPECT_TRUE(staged_files::covers(run.dir() / "manifest.json"));
+    EXPECT_TRUE(staged_files::covers(run.dir() / "study/case/timeseries.csv"));
+    EXPECT_FALSE(staged_files::covers(run.dir() / "../outside.txt"));  // lexically outside
+    EXPECT_FALSE(staged_files::covers(d / "run/manifest.json"));      // the target is not the staging folder
+    EXPECT_FALSE(staged_files::covers(d / (run.dir().filename().string() + "-sibling/a.txt")));
+    write_file(run.dir() / "a.txt", "a");
+    run.commit();
+    EXPECT_FALSE(staged_files::covers(staging / "a.txt"));  // committed: no longer staged
+  }
+  {
+    StagedRun run(d / "other");
+    staging = run.dir();
+  }
+  EXPECT_FALSE(staged_files::covers(staging / "a.txt"));  // abandoned: no longer staged
+}
+
+TEST(StagedRun, TheHashOfAWrittenFileIsRememberedWhileTheFileIsUnchanged) {
+  ScratchDir d;
+  StagedRun run(d / "run");
+  const fs::path p = run.dir() / "study/case/poses.csv";
+  write_file(p, "t,x\n0,1\n");
+  struct stat st {};
+  ASSERT_EQ(::stat(p.c_str(), &st), 0);
+  EXPECT_EQ(staged_files::sha256_of(p, st), sha256_hex("t,x\n0,1\n"));
+  // the same file with another size, or another file at that path (another inode), is not it
+  { std::ofstream(p, std::ios::app) << "1,2\n"; }
+  ASSERT_EQ(::stat(p.c_str(), &st), 0);
+  EXPECT_EQ(staged_files::sha256_of(p, st), std::nullopt);
+  { std::ofstream(run.dir() / "new.csv") << "t,x\n0,1\n"; }
+  fs::rename(run.dir() / "new.csv", p);
+  ASSERT_EQ(::stat(p.c_str(), &st), 0);
+  EXPECT_EQ(staged_files::sha256_of(p, st), std::nullopt);
+  // outside a staging folder nothing is remembered (write_file fsyncs there, and the file list hashes from disk)
+  write_file(d / "plain.txt", "x");
+  ASSERT_EQ(::stat((d / "plain.txt").c_str(), &st), 0);
+  EXPECT_EQ(staged_files::sha256_of(d / "plain.txt", st), std::nullopt);
+}
+
+TEST(StagedRun, TheFileListHashesFromDiskWhatWasChangedAfterItsWrite) {
+  ScratchDir d;
+  {
+    StagedRun run(d / "run");
+    write_file(run.dir() / "kept.txt", "kept");
+    write_file(run.dir() / "grown.txt", "short");
+    write_file(run.dir() / "replaced.txt", "first");
+    { std::ofstream(run.dir() / "grown.txt", std::ios::app) << " and longer"; }
+    { std::ofstream(run.dir() / "new.tmp") << "second"; }  // as the video encoder renames its file into place
+    fs::rename(run.dir() / "new.tmp", run.dir() / "replaced.txt");
+    { std::ofstream(run.dir() / "unlisted.txt") << "not written by write_file"; }
+    run.commit();
+  }
+  const json files = JsonDoc::load(d / "run/manifest.json").root()["files"];
+  ASSERT_EQ(files.size(), 4u);
+  const std::vector<std::pair<std::string, std::string>> want = {
+      {"grown.txt", "short and longer"}, {"kept.txt", "kept"}, {"replaced.txt", "second"},
+      {"unlisted.txt", "not written by write_file"}};
+  for (size_t i = 0; i < want.size(); ++i) {
+    EXPECT_EQ(files[i]["path"], want[i].first);
+    EXPECT_EQ(files[i]["size"], want[i].second.size());
+    EXPECT_EQ(files[i]["sha256"], sha256_hex(want[i].second)) << want[i].first;
+  }
+  EXPECT_TRUE(verify_run(d / "run"));
+}
+
+TEST(StagedRun, ATableOfTheStagingFolderIsParsedOnceWhileTheFileIsUnchanged) {
+  ScratchDir d;
+  StagedRun run(d / "run");
+  const fs::path p = run.dir() / "study/case/timeseries.csv";
+  write_file(p, "t,x\n0,1\n0.5,-2e-3\n");
+  struct stat st {};
+  ASSERT_EQ(::stat(p.c_str(), &st), 0);
+  EXPECT_FALSE(staged_files::table_of(p, st).has_value());  // not read yet
+  const Table first = read_csv(p);
+  ASSERT_EQ(first.rows.size(), 2u);
+  const std::optional<Table> kept = staged_files::table_of(p, st);
+  ASSERT_TRUE(kept.has_value());
+  EXPECT_EQ(kept->columns, first.columns);
+  EXPECT_EQ(kept->rows, first.rows);
+  const Table again = read_csv(p);
+  EXPECT_EQ(again.columns, first.columns);
+  EXPECT_EQ(again.rows, first.rows);
+  // another file at that path is parsed anew
+  { std::ofstream(run.dir() / "new.csv") << "t,x\n0,7\n"; }
+  fs::rename(run.dir() / "new.csv", p);
+  const Table replaced = read_csv(p);
+  ASSERT_EQ(replaced.rows.size(), 1u);
+  EXPECT_EQ(replaced.rows[0], (std::vector<double>{0, 7}));
+  // outside a staging folder nothing is kept
+  write_file(d / "plain.csv", "t\n1\n");
+  (void)read_csv(d / "plain.csv");
+  ASSERT_EQ(::stat((d / "plain.csv").c_str(), &st), 0);
+  EXPECT_FALSE(staged_files::table_of(d / "plain.csv", st).has_value());
 }
 
 TEST(StagedRun, RecoverRestoresThePreviousRunOfADeadWriter) {

@@ -3,6 +3,7 @@
 // libraries); every listed subcommand is the one its module registers; a missing module is named.
 // What the dynamic loader maps is read from its own trace (LD_DEBUG=files), not timed.
 #include <filesystem>
+#include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -119,6 +120,46 @@ TEST(LightStart, AMissingModuleIsNamedAndTheRestWorks) {
                        "--no-progress --log-level warn --out " + (dir / "run2").string());
   EXPECT_EQ(w.rc, 70) << w.output;
   EXPECT_FALSE(fs::exists(dir / "run2")) << "a run that cannot render wrote a folder";
+  fs::remove_all(dir);
+}
+
+// the texts of the output rows and the figures' tables are formatted on threads of their own
+// where one can be started (runner/simulate.cpp RowTexts, reports/report.cpp FigureTables) and by
+// the calling thread otherwise: every file is the same either way (but the manifest and the page,
+// which give wall times), also with two cases at once
+TEST(LightStart, TheTextsAreTheSameWhetherThreadsOfTheirOwnFormatThemOrNot) {
+  const fs::path dir = fs::temp_directory_path() / ("talus-row-texts-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  const std::string run = T + " run " TALUS_TEST_SOURCE_DIR "/experiments/regression.json --no-render --no-cost --no-progress "
+                          "--log-level warn --out ";
+  const auto threaded = shell(run + (dir / "threaded").string() + " --jobs 2");
+  ASSERT_EQ(threaded.rc, 0) << threaded.output;
+  const auto alone = shell("TALUS_FAULT_AT=threads " + run + (dir / "alone").string() + " --jobs 1");
+  ASSERT_EQ(alone.rc, 0) << alone.output;
+  auto text = [](const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+  };
+  int row_texts = 0, tables = 0, files = 0;
+  for (const auto& e : fs::recursive_directory_iterator(dir / "threaded")) {
+    if (!e.is_regular_file()) continue;
+    const std::string name = e.path().filename().string();
+    if (name == "manifest.json" || name == "index.html") continue;
+    const fs::path rel = e.path().lexically_relative(dir / "threaded");
+    const std::string a = text(e.path());
+    EXPECT_TRUE(a == text(dir / "alone" / rel)) << rel << " differs";
+    ++files;
+    if (name == "timeseries.csv" || name == "timeseries.sto" || name == "coordinates.mot" || name == "poses.csv") {
+      EXPECT_GT(a.size(), 1000u) << rel;
+      ++row_texts;
+    }
+    if (rel.parent_path() == "figures" && e.path().extension() == ".csv") ++tables;
+  }
+  EXPECT_EQ(row_texts, 40);  // 10 cases, 4 texts each
+  EXPECT_GT(tables, 10);
+  EXPECT_GT(files, row_texts + 2 * tables);
   fs::remove_all(dir);
 }
 
