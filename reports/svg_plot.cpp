@@ -267,6 +267,14 @@ void append_bars(std::string& out, const Axes& a, const Panel& p, std::size_t k,
          "\" stroke=\"none\" d=\"" + d + "\"/>\n" + labels;
 }
 
+// rough text width for layout (DejaVu Sans averages ~0.6 em)
+double text_width(const std::string& s, double font) {
+  std::size_t chars = 0;
+  for (unsigned char c : s)
+    if ((c & 0xC0) != 0x80) ++chars;
+  return 0.6 * font * static_cast<double>(chars);
+}
+
 void append_axes(std::string& out, const Axes& a, const Panel& p) {
   const double right = a.x0 + a.w, bottom = a.y0 + a.h;
   bool bars = !p.categories.empty();
@@ -327,9 +335,17 @@ void append_axes(std::string& out, const Axes& a, const Panel& p) {
   out += "<text class=\"axis-label\" x=\"" + px(lx) + "\" y=\"" + px(ly) + "\" transform=\"rotate(-90 " + px(lx) +
          " " + px(ly) + ")\" text-anchor=\"middle\" font-size=\"" + fixed(kLabelFont, 0) + "\">" +
          xml_escape(p.ylabel) + "</text>\n";
-  if (!p.title.empty())
+  if (!p.title.empty()) {
+    // a title longer than its cell (the plot and the right margin) is set smaller to fit, down to
+    // 9 px, and below that compressed to the cell's width (bold DejaVu Sans: ~0.62 em a character)
+    const double room = a.w + kMarginRight - 2, wide = text_width(p.title, kTitleFont) * 0.62 / 0.6;
+    const double font = wide > room ? std::max(9.0, std::floor(kTitleFont * room / wide)) : kTitleFont;
+    const std::string squeeze = wide * font / kTitleFont > room
+                                    ? "\" textLength=\"" + px(room) + "\" lengthAdjust=\"spacingAndGlyphs"
+                                    : "";
     out += "<text class=\"panel-title\" x=\"" + px(a.x0) + "\" y=\"" + px(a.y0 - 12) + "\" font-size=\"" +
-           fixed(kTitleFont, 0) + "\" font-weight=\"bold\">" + xml_escape(p.title) + "</text>\n";
+           fixed(font, 0) + squeeze + "\" font-weight=\"bold\">" + xml_escape(p.title) + "</text>\n";
+  }
 }
 
 std::vector<LegendEntry> legend_of(const Figure& fig) {
@@ -342,14 +358,6 @@ std::vector<LegendEntry> legend_of(const Figure& fig) {
       if (!seen) out.push_back({s.label, s.style, s.kind});
     }
   return out;
-}
-
-// rough text width for layout (DejaVu Sans averages ~0.6 em)
-double text_width(const std::string& s, double font) {
-  std::size_t chars = 0;
-  for (unsigned char c : s)
-    if ((c & 0xC0) != 0x80) ++chars;
-  return 0.6 * font * static_cast<double>(chars);
 }
 
 struct LegendLayout {

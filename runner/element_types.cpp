@@ -87,7 +87,7 @@ std::vector<KeySpec> universal_keys() {
           KeySpec("axis_j", KeyKind::kAxis, true, "", "the axis s_j fixed in body_j").in_frame_of("body_j"),
           KeySpec("link_direction", KeyKind::kAxis, false, "", "unit vector from P_j to P_i (required when link_length_m > 0)").in_frame_of("body_j"),
           {"link_length_m", KeyKind::kNumber, false, "m", "length of the massless link (0: the classical equations)", 0.0, 1.0},
-          {"initial_angle_i_deg", KeyKind::kNumber, false, "deg", "body_i (and what hangs on it) turned by this angle about s_i through P_i from where the file puts it (before initial_angle_j_deg)", -360.0, 360.0},
+          {"initial_angle_i_deg", KeyKind::kNumber, false, "deg", "body_i (and what hangs on it) turned by this angle about s_i through P_i from where the file puts it (before initial_angle_j_deg); body_j's side turned back instead when only body_i's is fixed to the ground", -360.0, 360.0},
           {"initial_angle_j_deg", KeyKind::kNumber, false, "deg", "then turned with the link by this angle about s_j through P_j", -360.0, 360.0},
           {"initial_rate_i_rad_s", KeyKind::kNumber, false, "rad/s", "initial rate of body_i about s_i", -1e4, 1e4},
           {"initial_rate_j_rad_s", KeyKind::kNumber, false, "rad/s", "initial rate of body_i and the link about s_j", -1e4, 1e4}};
@@ -193,7 +193,7 @@ std::vector<JointType> builtin_joint_types() {
   t.push_back({"revolute", "a spherical joint at P whose bodies also keep the axis in common (hinge)",
                {kBodyI, kBodyJ, KeySpec("point_m", KeyKind::kPoint, true, "m", "a point P of the axis").in_frame_of("body_i"),
                 KeySpec("axis", KeyKind::kAxis, true, "", "the hinge axis").in_frame_of("body_i"),
-                KeySpec("initial_angle_deg", KeyKind::kNumber, false, "deg", "body_i (and what hangs on it) turned by this angle about the axis from where the file puts it", -360.0, 360.0),
+                KeySpec("initial_angle_deg", KeyKind::kNumber, false, "deg", "body_i (and what hangs on it) turned by this angle about the axis from where the file puts it; body_j's side turned back instead when only body_i's is fixed to the ground", -360.0, 360.0),
                 KeySpec("initial_rate_rad_s", KeyKind::kNumber, false, "rad/s", "initial rate of body_i relative to body_j about the axis", -1e4, 1e4)}, 1,
                {{"body_i", "a"}, {"body_j", "b"}, {"point_m", {0.02, 0.01, 0.15}}, {"axis", {0.0, 1.0, 0.0}}},
                [](ElementReader& r) -> std::unique_ptr<core::Constraint> {

@@ -238,28 +238,50 @@ std::optional<Model> build_model(const io::JsonDoc& doc, const json& model, Erro
   Eigen::MatrixXd D;
   sys.initial_coordinates(q, v);
   // joints given by an initial angle or rate turn body i and every body joined to it beyond the
-  // joint (not through body j); a closed loop back to body j is then closed by the assembly
-  for (const auto& [jc, t] : turns) {
-    std::vector<int> moving = {t.body_i}, stack = {t.body_i};
+  // joint (not through body j); a closed loop back to body j is then closed by the assembly. When
+  // body i's side is held by the ground (a one-body joint such as ground_fixed) and body j's is
+  // not, body j's side is turned instead by the inverse motion (the joint's turns in reverse order,
+  // angles and rates negated), which gives the same relative pose and rates.
+  const auto side = [&](int from, int except, size_t jc) {
+    std::vector<int> moving = {from}, stack = {from};
+    bool grounded = false;
     while (!stack.empty()) {
       const int b = stack.back();
       stack.pop_back();
       for (size_t c = 0; c < sys.constraints().size(); ++c) {
         if (c == jc) continue;
         const auto bs = sys.constraints()[c]->bodies();
-        if (bs.size() < 2 || std::find(bs.begin(), bs.end(), b) == bs.end()) continue;
+        if (std::find(bs.begin(), bs.end(), b) == bs.end()) continue;
+        if (bs.size() == 1) grounded = true;
         for (int o : bs)
-          if (o != t.body_j && std::find(moving.begin(), moving.end(), o) == moving.end()) { moving.push_back(o); stack.push_back(o); }
+          if (o != except && std::find(moving.begin(), moving.end(), o) == moving.end()) { moving.push_back(o); stack.push_back(o); }
       }
     }
-    const Eigen::Matrix3d R = Eigen::AngleAxisd(t.angle, t.axis).toRotationMatrix();
+    return std::make_pair(moving, grounded);
+  };
+  const auto turn = [&](const std::vector<int>& moving, const Eigen::Vector3d& axis, const Eigen::Vector3d& point,
+                        double angle, double rate) {
+    const Eigen::Matrix3d R = Eigen::AngleAxisd(angle, axis).toRotationMatrix();
     for (int k : moving) {
-      const Eigen::Vector3d r = t.point + R * (q.segment<3>(7 * k) - t.point);
+      const Eigen::Vector3d r = point + R * (q.segment<3>(7 * k) - point);
       q.segment<3>(7 * k) = r;
       q.segment<4>(7 * k + 3) = core::euler_from_rotation(R * core::rotation_from_euler(q.segment<4>(7 * k + 3)));
-      v.segment<3>(6 * k) = R * v.segment<3>(6 * k) + t.rate * t.axis.cross(r - t.point);
-      v.segment<3>(6 * k + 3) = R * v.segment<3>(6 * k + 3) + t.rate * t.axis;
+      v.segment<3>(6 * k) = R * v.segment<3>(6 * k) + rate * axis.cross(r - point);
+      v.segment<3>(6 * k + 3) = R * v.segment<3>(6 * k + 3) + rate * axis;
     }
+  };
+  for (size_t a = 0; a < turns.size();) {
+    size_t b = a;  // turns[a, b) belong to one joint, in the order they compose
+    while (b < turns.size() && turns[b].first == turns[a].first) ++b;
+    const auto& t0 = turns[a].second;
+    const auto [side_i, grounded_i] = side(t0.body_i, t0.body_j, turns[a].first);
+    const auto [side_j, grounded_j] = side(t0.body_j, t0.body_i, turns[a].first);
+    if (grounded_i && !grounded_j) {
+      for (size_t k = b; k-- > a;) turn(side_j, turns[k].second.axis, turns[k].second.point, -turns[k].second.angle, -turns[k].second.rate);
+    } else {
+      for (size_t k = a; k < b; ++k) turn(side_i, turns[k].second.axis, turns[k].second.point, turns[k].second.angle, turns[k].second.rate);
+    }
+    a = b;
   }
   if (!turns.empty()) sys.set_initial_coordinates(q, v);
   core::State s;

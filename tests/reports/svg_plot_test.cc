@@ -102,3 +102,47 @@ TEST(RenderSvg, APanelWithALogAxisAndBarsParses) {
   auto [w, h] = svg::figure_size(f);
   EXPECT_NE(out.find("width=\"" + svg::fixed(w, 1) + "\" height=\"" + svg::fixed(h, 1) + "\""), std::string::npos);
 }
+
+// a panel's title longer than its cell is set smaller (down to 9 px), then compressed, so that it
+// ends inside its cell (the plot and the right margin) instead of running into the next panel or
+// off the figure; a short title keeps the 14-px size
+TEST(RenderSvg, APanelTitleFitsItsCell) {
+  svg::Figure f;
+  f.id = "t";
+  f.cols = 3;
+  f.plot_w = 240;
+  const std::vector<std::string> titles = {"(a) short", "foot_x_range_m vs k_knee: ρs -1.00",
+                                           std::string(200, 'w')};
+  for (const std::string& t : titles) {
+    svg::Panel p;
+    p.title = t;
+    svg::Series s;
+    s.x = {0, 1};
+    s.y = {0, 1};
+    p.series.push_back(s);
+    f.panels.push_back(p);
+  }
+  const std::string out = svg::render_svg(f);
+  auto doc = talus::reports::testing::parse_xml(out);
+  ASSERT_EQ(doc.error, "") << out;
+  const auto got = doc.by_class("text", "panel-title");
+  ASSERT_EQ(got.size(), 3u);
+  const double room = 240 + 18 - 2;  // the plot's width and the right margin, less 2 px
+  std::vector<double> sizes;
+  for (size_t k = 0; k < 3; ++k) {
+    const double font = std::stod(got[k]->attr("font-size"));
+    sizes.push_back(font);
+    size_t chars = 0;
+    for (unsigned char c : titles[k]) chars += (c & 0xC0) != 0x80;
+    const std::string len = got[k]->attr("textLength");
+    if (len.empty()) EXPECT_LE(0.62 * font * static_cast<double>(chars), room) << titles[k];
+    else EXPECT_NEAR(std::stod(len), room, 0.5) << titles[k];
+  }
+  EXPECT_EQ(sizes[0], 14.0);
+  EXPECT_TRUE(got[0]->attr("textLength").empty());
+  EXPECT_LT(sizes[1], 14.0);
+  EXPECT_GE(sizes[1], 9.0);
+  EXPECT_TRUE(got[1]->attr("textLength").empty());
+  EXPECT_EQ(sizes[2], 9.0);
+  EXPECT_FALSE(got[2]->attr("textLength").empty());
+}

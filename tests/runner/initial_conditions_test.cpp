@@ -150,6 +150,57 @@ TEST(InitialConditions, AUniversalJointsInitialAnglesAndRatesTurnWhatHangsOnIt) 
   EXPECT_TRUE(model->initial_assembly.is_null()) << model->initial_assembly.dump();
 }
 
+// body_i on the grounded side (the fixed base): the other side turns by the inverse motion, so the
+// base stays put and the relative pose and rates are the ones the file gives
+TEST(InitialConditions, AnInitialAngleWhoseBodyIIsGroundedTurnsTheOtherSide) {
+  json m = json::parse(kPendulum);
+  m["bodies"][2].erase("velocity_m_s");
+  m["bodies"][1]["euler_parameters"] = {1, 0, 0, 0};
+  m["bodies"][1]["position_m"] = {0.1, 0, 0};
+  m["bodies"][2]["position_m"] = {0.3, 0, 0};
+  m["joints"][1] = {{"name", "shoulder"}, {"type", "revolute"}, {"body_i", "base"}, {"body_j", "rod1"}, {"point_m", {0, 0, 0}},
+                    {"axis", {0, 1, 0}}, {"initial_angle_deg", 30.0}, {"initial_rate_rad_s", 2.0}};
+  m["joints"][2]["point_m"] = {0.2, 0, 0};
+  const io::JsonDoc doc = io::JsonDoc::parse(m.dump(), "pendulum.json");
+  Errors errors;
+  auto model = build_model(doc, doc.root(), errors);
+  ASSERT_TRUE(model);
+  Eigen::VectorXd q, v;
+  model->system->initial_coordinates(q, v);
+  // the base turned +30° about y relative to rod1 is rod1 turned -30°: +x goes towards +z
+  const double c = std::cos(M_PI / 6), s = std::sin(M_PI / 6);
+  EXPECT_NEAR((q.segment<3>(14) - Eigen::Vector3d(0.3 * c, 0, 0.3 * s)).norm(), 0.0, 1e-15);
+  EXPECT_NEAR((q.segment<3>(7) - Eigen::Vector3d(0.1 * c, 0, 0.1 * s)).norm(), 0.0, 1e-15);
+  EXPECT_NEAR((v.segment<3>(15) - Eigen::Vector3d(0, -2, 0)).norm(), 0.0, 1e-15);
+  EXPECT_NEAR((v.segment<3>(12) - Eigen::Vector3d(0, -2, 0).cross(Eigen::Vector3d(0.3 * c, 0, 0.3 * s))).norm(), 0.0, 1e-15);
+  EXPECT_TRUE(model->initial_assembly.is_null()) << model->initial_assembly.dump();
+  EXPECT_EQ(q.segment<3>(0), Eigen::Vector3d::Zero());
+  EXPECT_EQ(q.segment<4>(3), Eigen::Vector4d(1, 0, 0, 0));
+  EXPECT_EQ(v.head(6).norm(), 0.0);
+
+  // the universal joint: rod1's side moves by the inverse of Rot(s_j, 45°) Rot(s_i, 30°), s_i = z in
+  // the base, s_j = y in rod1; the relative rate of the base, 1 s_i + 2 s_j (s_j as turned), is
+  // minus rod1's
+  m["joints"][1] = {{"name", "shoulder"}, {"type", "universal"}, {"body_i", "base"}, {"body_j", "rod1"}, {"point_j_m", {0, 0, 0}},
+                    {"axis_i", {0, 0, 1}}, {"axis_j", {0, 1, 0}}, {"initial_angle_i_deg", 30.0}, {"initial_angle_j_deg", 45.0},
+                    {"initial_rate_i_rad_s", 1.0}, {"initial_rate_j_rad_s", 2.0}};
+  const io::JsonDoc doc2 = io::JsonDoc::parse(m.dump(), "pendulum.json");
+  auto model2 = build_model(doc2, doc2.root(), errors);
+  ASSERT_TRUE(model2) << (errors.empty() ? "" : errors.messages()[0]);
+  model2->system->initial_coordinates(q, v);
+  const Eigen::Matrix3d Ri = Eigen::AngleAxisd(M_PI / 6, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const Eigen::Matrix3d Rj = Eigen::AngleAxisd(M_PI / 4, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  const Eigen::Matrix3d Rinv = (Rj * Ri).transpose();
+  EXPECT_NEAR((q.segment<3>(14) - Rinv * Eigen::Vector3d(0.3, 0, 0)).norm(), 0.0, 1e-15);
+  EXPECT_NEAR((core::rotation_from_euler(q.segment<4>(10)) - Rinv).norm(), 0.0, 1e-14);
+  const Eigen::Vector3d w = -(Eigen::Vector3d::UnitZ() + 2 * Ri.transpose() * Eigen::Vector3d::UnitY());
+  EXPECT_NEAR((v.segment<3>(9) - w).norm(), 0.0, 1e-14);
+  EXPECT_NEAR((v.segment<3>(15) - w).norm(), 0.0, 1e-14);
+  EXPECT_NEAR((v.segment<3>(12) - w.cross(Rinv * Eigen::Vector3d(0.3, 0, 0))).norm(), 0.0, 1e-14);
+  EXPECT_TRUE(model2->initial_assembly.is_null()) << model2->initial_assembly.dump();
+  EXPECT_EQ(q.segment<3>(0), Eigen::Vector3d::Zero());
+}
+
 TEST(InitialConditions, AConstraintNormAboveTheFilesToleranceFailsTheCaseWithExit2) {
   json m = json::parse(kPendulum);
   m["constraint_tolerance_m"] = 1e-17;  // below what the integration holds
