@@ -69,8 +69,14 @@ std::unique_ptr<core::Constraint> build_universal(ElementReader& r, bool modifie
   const Eigen::Vector3d Pi = *Pj + l * dir;
   // body i (and what hangs on it) turned first about s_i through P_i, then with the link about s_j
   // through P_j: the relative rotation Rot(s_j, a_j) Rot(s_i, a_i), rates about s_j and the turned s_i
-  if (ai != 0.0 || wi != 0.0) r.initial_turn({*bi, *bj, *si, Pi, ai * kDeg, wi});
-  if (aj != 0.0 || wj != 0.0) r.initial_turn({*bi, *bj, *sj, *Pj, aj * kDeg, wj});
+  // both axes are recorded when any of the four keys is given: a held rate is a component of
+  // ω_i - ω_j in the basis (s_i, s_j)
+  const bool given_i = r.has("initial_angle_i_deg") || r.has("initial_rate_i_rad_s");
+  const bool given_j = r.has("initial_angle_j_deg") || r.has("initial_rate_j_rad_s");
+  if (given_i || given_j) {
+    r.initial_turn({*bi, *bj, *si, Pi, ai * kDeg, wi, *bi, r.has("initial_angle_i_deg"), r.has("initial_rate_i_rad_s")});
+    r.initial_turn({*bi, *bj, *sj, *Pj, aj * kDeg, wj, *bj, r.has("initial_angle_j_deg"), r.has("initial_rate_j_rad_s")});
+  }
   json& rj = r.resolved();
   rj["point_i_m"] = json::array({Pi.x(), Pi.y(), Pi.z()});
   rj["link_length_m"] = l;
@@ -89,7 +95,7 @@ std::vector<KeySpec> universal_keys() {
           {"link_length_m", KeyKind::kNumber, false, "m", "length of the massless link (0: the classical equations)", 0.0, 1.0},
           {"initial_angle_i_deg", KeyKind::kNumber, false, "deg", "body_i (and what hangs on it) turned by this angle about s_i through P_i from where the file puts it (before initial_angle_j_deg); body_j's side turned back instead when only body_i's is fixed to the ground", -360.0, 360.0},
           {"initial_angle_j_deg", KeyKind::kNumber, false, "deg", "then turned with the link by this angle about s_j through P_j", -360.0, 360.0},
-          {"initial_rate_i_rad_s", KeyKind::kNumber, false, "rad/s", "initial rate of body_i about s_i", -1e4, 1e4},
+          {"initial_rate_i_rad_s", KeyKind::kNumber, false, "rad/s", "initial rate of body_i about s_i (relative to body_j; the given angles and rates are held where the initial conditions are corrected)", -1e4, 1e4},
           {"initial_rate_j_rad_s", KeyKind::kNumber, false, "rad/s", "initial rate of body_i and the link about s_j", -1e4, 1e4}};
 }
 
@@ -194,7 +200,7 @@ std::vector<JointType> builtin_joint_types() {
                {kBodyI, kBodyJ, KeySpec("point_m", KeyKind::kPoint, true, "m", "a point P of the axis").in_frame_of("body_i"),
                 KeySpec("axis", KeyKind::kAxis, true, "", "the hinge axis").in_frame_of("body_i"),
                 KeySpec("initial_angle_deg", KeyKind::kNumber, false, "deg", "body_i (and what hangs on it) turned by this angle about the axis from where the file puts it; body_j's side turned back instead when only body_i's is fixed to the ground", -360.0, 360.0),
-                KeySpec("initial_rate_rad_s", KeyKind::kNumber, false, "rad/s", "initial rate of body_i relative to body_j about the axis", -1e4, 1e4)}, 1,
+                KeySpec("initial_rate_rad_s", KeyKind::kNumber, false, "rad/s", "initial rate of body_i relative to body_j about the axis (angle and rate are held where the initial conditions are corrected: in a closed loop the other joints follow)", -1e4, 1e4)}, 1,
                {{"body_i", "a"}, {"body_j", "b"}, {"point_m", {0.02, 0.01, 0.15}}, {"axis", {0.0, 1.0, 0.0}}},
                [](ElementReader& r) -> std::unique_ptr<core::Constraint> {
                  std::optional<int> bi, bj;
@@ -204,7 +210,8 @@ std::vector<JointType> builtin_joint_types() {
                  const double angle = r.has("initial_angle_deg") ? r.number("initial_angle_deg").value_or(0.0) : 0.0;
                  const double rate = r.has("initial_rate_rad_s") ? r.number("initial_rate_rad_s").value_or(0.0) : 0.0;
                  if (!ok || !P || !a) return nullptr;
-                 if (angle != 0.0 || rate != 0.0) r.initial_turn({*bi, *bj, *a, *P, angle * kDeg, rate});
+                 if (r.has("initial_angle_deg") || r.has("initial_rate_rad_s"))
+                   r.initial_turn({*bi, *bj, *a, *P, angle * kDeg, rate, *bi, r.has("initial_angle_deg"), r.has("initial_rate_rad_s")});
                  return std::make_unique<core::RevoluteJoint>(*bi, r.body_data(*bi), *bj, r.body_data(*bj), *P, *a);
                }});
   t.push_back({"constant_angle", "the rotation of body_i relative to body_j about the axis keeps its initial value",

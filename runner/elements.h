@@ -96,11 +96,15 @@ class ElementReader {
   const std::optional<Eigen::Vector3d>& gravity() const { return gravity_; }
   ObjectReader& raw() { return r_; }
   // a joint given by its initial angle and rate: body i (and what hangs on it beyond this joint)
-  // is turned by angle (rad) about the global axis through P and given the rate (rad/s) about it
+  // is turned by angle (rad) about the global axis through P and given the rate (rad/s) about it;
+  // the axis is fixed in body `carrier`; the angle and the rate the file gives (hold_*) are held
+  // while the initial conditions are made to hold (core/assembly.h, HeldRotation)
   struct InitialTurn {
     int body_i = -1, body_j = -1;
     Eigen::Vector3d axis, point;
     double angle = 0.0, rate = 0.0;
+    int carrier = -1;
+    bool hold_angle = false, hold_rate = false;
   };
   void initial_turn(const InitialTurn& t) { turns_.push_back(t); }
   const std::vector<InitialTurn>& turns() const { return turns_; }

@@ -270,6 +270,25 @@ std::optional<Model> build_model(const io::JsonDoc& doc, const json& model, Erro
       v.segment<3>(6 * k + 3) = R * v.segment<3>(6 * k + 3) + rate * axis;
     }
   };
+  // the angles and rates the file gives are held while the initial conditions are made to hold
+  // (core/assembly.h): in a closed loop the other joints follow them. Axes in their carrier's frame
+  // (from the file's configuration, before any turn)
+  std::vector<core::HeldRotation> held;
+  for (size_t a = 0; a < turns.size(); ++a) {
+    const auto& t = turns[a].second;
+    if (a == 0 || turns[a - 1].first != turns[a].first) {
+      held.push_back({});
+      held.back().joint = sys.constraints()[turns[a].first]->name;
+      held.back().body_i = t.body_i;
+      held.back().body_j = t.body_j;
+    }
+    core::HeldRotation& h = held.back();
+    const int m = static_cast<int>(h.axes_local.size());
+    h.axes_local.push_back(core::rotation_from_euler(q.segment<4>(7 * t.carrier + 3)).transpose() * t.axis);
+    h.carrier.push_back(t.carrier);
+    if (t.hold_angle) h.held_angles.push_back(m);
+    if (t.hold_rate) h.held_rates.push_back({m, t.rate});
+  }
   for (size_t a = 0; a < turns.size();) {
     size_t b = a;  // turns[a, b) belong to one joint, in the order they compose
     while (b < turns.size() && turns[b].first == turns[a].first) ++b;
@@ -290,8 +309,10 @@ std::optional<Model> build_model(const io::JsonDoc& doc, const json& model, Erro
   const double assemble_tol = 1e-12 * size;
   json report = json::object();
   bool changed = false;
+  std::string held_names;  // the joints whose angles or rates the file gives
+  for (const core::HeldRotation& h : held) held_names += (held_names.empty() ? "" : ", ") + h.joint;
   if (phi.size() && phi.norm() > assemble_tol) {
-    const core::AssemblyResult a = core::assemble_positions(sys, q, assemble_tol);
+    const core::AssemblyResult a = core::assemble_positions(sys, q, assemble_tol, 50, held);
     if (!a.converged) {
       // name the joints whose equations stay unsatisfied
       core::State sa;
@@ -306,7 +327,8 @@ std::optional<Model> build_model(const io::JsonDoc& doc, const json& model, Erro
           names += (names.empty() ? "" : ", ") + sys.constraints()[c]->name;
       }
       errors.add(doc.where(Pointer("/joints")) + ": expected an initial configuration that the joints allow, got none: |Phi| = " +
-                 json(a.phi_after).dump() + " after " + std::to_string(a.iterations) + " Newton steps, joints " + names);
+                 json(a.phi_after).dump() + " after " + std::to_string(a.iterations) + " Newton steps, joints " + names +
+                 (held_names.empty() ? std::string() : " (with the initial angles of " + held_names + " held)"));
       return std::nullopt;
     }
     report["positions"] = {{"phi_before", a.phi_before}, {"phi_after", a.phi_after}, {"iterations", a.iterations}};
@@ -321,14 +343,33 @@ std::optional<Model> build_model(const io::JsonDoc& doc, const json& model, Erro
     sys.assemble(sv, phi, D, gamma);
     sys.phi_t(sv, phit);
   }
-  if (D.rows() && (D * v + phit).norm() > 1e-12 * std::max(1.0, v.norm())) {
-    const core::ProjectionResult p = core::project_velocities(sys, q, v);
+  double held_off = 0.0;  // how far the held rates are from the file's (rad/s)
+  for (const core::HeldRotation& h : held) {
+    const Eigen::VectorXd w = core::held_rates(h, q, v);
+    for (const auto& [m, rate] : h.held_rates) held_off = std::hypot(held_off, w(m) - rate);
+  }
+  const double vtol = 1e-12 * std::max(1.0, v.norm());
+  if ((D.rows() && (D * v + phit).norm() > vtol) || held_off > vtol) {
+    const core::ProjectionResult p = core::project_velocities(sys, q, v, held);
+    bool any_rate = false;
+    for (const core::HeldRotation& h : held) any_rate = any_rate || !h.held_rates.empty();
+    if (any_rate && (p.dv_after > 1e-9 * std::max(1.0, v.norm()) || p.held_after > 1e-9 * std::max(1.0, v.norm()))) {
+      errors.add(doc.where(Pointer("/joints")) + ": expected initial rates that the joints allow together, got rates of " +
+                 held_names + " that no motion has: |D v| = " + json(p.dv_after).dump() + " m/s, the rates " +
+                 json(p.held_after).dump() + " rad/s off at best");
+      return std::nullopt;
+    }
     report["velocities"] = {{"Dv_before", p.dv_before}, {"Dv_after", p.dv_after}};
     for (size_t k = 0; k < bodies.size(); ++k)
       report["bodies"][bodies[k].name].update({{"velocity_change_m_s", p.dvel_m_s[k]}, {"angular_velocity_change_rad_s", p.domega_rad_s[k]}});
     changed = true;
   }
   if (changed) {
+    if (!held.empty()) {  // what stayed as the file gives it
+      json hj = json::array();
+      for (const core::HeldRotation& h : held) hj.push_back(h.joint);
+      report["held_joints"] = hj;
+    }
     sys.set_initial_coordinates(q, v);
     out.initial_assembly = report;
     resolved["initial_assembly"] = report;

@@ -1,12 +1,15 @@
 // Initial conditions that hold: an initial velocity the joints forbid is projected onto D v = 0
 // (the run's max ‖Φ‖ stays below 1e-8, the change is reported per body), and a model whose joints
-// admit no assembly is refused with exit 65 naming the joints.
+// admit no assembly is refused with exit 65 naming the joints. Joint angles and rates the file
+// gives are held: in a closed loop the other joints follow them (checked against a hand-solved
+// four-bar), and rates no motion has are refused.
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 
 #include <gtest/gtest.h>
 
+#include "core/assembly.h"
 #include "core/math.h"
 #include "io/io.h"
 #include "runner/model.h"
@@ -227,6 +230,139 @@ TEST(InitialConditions, AConstraintNormAboveTheFilesToleranceFailsTheCaseWithExi
   EXPECT_GT(model->constraint_tolerance, 1e-7);
   EXPECT_LT(model->constraint_tolerance, 1e-6);
   fs::remove_all(dir);
+}
+
+// A planar four-bar, a closed loop of one degree of freedom: frame (held by the ground), crank,
+// coupler and rocker on four hinges about y. In the x-z plane A = (0, 0), B = (0.05, 0.1),
+// C = (0.3, 0.2), D = (0.3, 0).
+const char* kFourBar = R"({
+  "name": "four-bar", "gravity_m_s2": [0, 0, -9.81], "observe": "coupler",
+  "bodies": [
+    {"name": "frame", "mass_kg": 5, "inertia_kg_m2": [0.01, 0.01, 0.01], "position_m": [0.15, 0, 0], "euler_parameters": [1, 0, 0, 0]},
+    {"name": "crank", "mass_kg": 0.3, "inertia_kg_m2": [0.0003, 0.0003, 0.00002], "position_m": [0.025, 0, 0.05], "euler_parameters": [1, 0, 0, 0]},
+    {"name": "coupler", "mass_kg": 0.6, "inertia_kg_m2": [0.0036, 0.0036, 0.0001], "position_m": [0.175, 0, 0.15], "euler_parameters": [1, 0, 0, 0]},
+    {"name": "rocker", "mass_kg": 0.4, "inertia_kg_m2": [0.0013, 0.0013, 0.00005], "position_m": [0.3, 0, 0.1], "euler_parameters": [1, 0, 0, 0]}],
+  "joints": [
+    {"name": "hold", "type": "ground_fixed", "body": "frame"},
+    {"name": "A", "type": "revolute", "body_i": "crank", "body_j": "frame", "point_m": [0, 0, 0], "axis": [0, 1, 0]},
+    {"name": "B", "type": "revolute", "body_i": "crank", "body_j": "coupler", "point_m": [0.05, 0, 0.1], "axis": [0, 1, 0]},
+    {"name": "C", "type": "revolute", "body_i": "coupler", "body_j": "rocker", "point_m": [0.3, 0, 0.2], "axis": [0, 1, 0]},
+    {"name": "D", "type": "revolute", "body_i": "rocker", "body_j": "frame", "point_m": [0.3, 0, 0], "axis": [0, 1, 0]}],
+  "forces": [{"name": "gravity", "type": "gravity"}]
+})";
+
+// a body's angular rate about y and the global position of a point given at the file's
+// configuration (bodies start unrotated there)
+double rate_y(const Eigen::VectorXd& v, int k) { return v(6 * k + 4); }
+Eigen::Vector3d moved(const Eigen::VectorXd& q, const Eigen::VectorXd& q0, int k, const Eigen::Vector3d& p) {
+  return q.segment<3>(7 * k) + core::rotation_from_euler(q.segment<4>(7 * k + 3)) * (p - q0.segment<3>(7 * k));
+}
+
+// the crank's rate is the file's; the coupler and the rocker follow as the loop's velocity
+// equations say (solved here by hand in the plane: v_C = v_B + ω_c ŷ × (C - B) = ω_r ŷ × (C - D),
+// ŷ × (x, 0, z) = (z, 0, -x)), where the smallest change would have altered the crank's rate too
+TEST(InitialConditions, AGivenRateInAClosedLoopIsHeldAndTheOtherJointsFollow) {
+  json m = json::parse(kFourBar);
+  m["joints"][1]["initial_rate_rad_s"] = 3.0;
+  const io::JsonDoc doc = io::JsonDoc::parse(m.dump(), "fourbar.json");
+  Errors errors;
+  auto model = build_model(doc, doc.root(), errors);
+  ASSERT_TRUE(model) << (errors.empty() ? "" : errors.messages()[0]);
+  Eigen::VectorXd q, v;
+  model->system->initial_coordinates(q, v);
+  const double w2 = 3.0;  // the crank relative to the (fixed) frame
+  EXPECT_NEAR(rate_y(v, 1) - rate_y(v, 0), w2, 1e-12);
+  EXPECT_NEAR(rate_y(v, 0), 0.0, 1e-12);
+  // B - A = (0.05, 0.1), C - B = (0.25, 0.1), C - D = (0, 0.2): v_B = w2 (0.1, -0.05);
+  // x: 0.1 w2 + 0.1 w_c = 0.2 w_r, z: -0.05 w2 - 0.25 w_c = 0
+  const double wc = -0.05 * w2 / 0.25, wr = (0.1 * w2 + 0.1 * wc) / 0.2;
+  EXPECT_NEAR(rate_y(v, 2), wc, 1e-12);
+  EXPECT_NEAR(rate_y(v, 3), wr, 1e-12);
+  const json& a = model->initial_assembly;
+  ASSERT_FALSE(a.is_null());
+  EXPECT_EQ(a["held_joints"], json::array({"A"}));
+  EXPECT_LT(a["velocities"]["Dv_after"].get<double>(), 1e-12);
+  EXPECT_LT(a["bodies"]["crank"]["angular_velocity_change_rad_s"].get<double>(), 1e-12);
+}
+
+// the crank turned by 20°: the assembly closes the loop by moving the coupler and the rocker, the
+// crank's angle stays; C lands where the circles about B' (radius |BC|) and D (radius |DC|) meet
+TEST(InitialConditions, AGivenAngleInAClosedLoopIsHeldByTheAssembly) {
+  json m = json::parse(kFourBar);
+  m["joints"][1]["initial_angle_deg"] = 20.0;
+  m["joints"][1]["initial_rate_rad_s"] = -1.5;
+  const io::JsonDoc doc = io::JsonDoc::parse(m.dump(), "fourbar.json");
+  Errors errors;
+  auto model = build_model(doc, doc.root(), errors);
+  ASSERT_TRUE(model) << (errors.empty() ? "" : errors.messages()[0]);
+  Eigen::VectorXd q, v, q0, v0;
+  model->system->initial_coordinates(q, v);
+  const json file = json::parse(kFourBar);
+  q0.setZero(28);
+  for (int k = 0; k < 4; ++k) q0.segment<3>(7 * k) = Eigen::Vector3d(file["bodies"][k]["position_m"][0], file["bodies"][k]["position_m"][1], file["bodies"][k]["position_m"][2]);
+  const Eigen::Matrix3d R2 = Eigen::AngleAxisd(20.0 * M_PI / 180.0, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  EXPECT_NEAR((core::rotation_from_euler(q.segment<4>(10)) - R2).norm(), 0.0, 1e-12);  // the crank's angle held
+  const Eigen::Vector3d B = R2 * Eigen::Vector3d(0.05, 0, 0.1), D(0.3, 0, 0);
+  const double lbc = std::hypot(0.25, 0.1), ldc = 0.2;
+  // circle intersection in the x-z plane, the branch nearer the file's C
+  const Eigen::Vector3d BD = D - B;
+  const double d = BD.norm(), along = (lbc * lbc - ldc * ldc + d * d) / (2 * d), off = std::sqrt(lbc * lbc - along * along);
+  const Eigen::Vector3d e = BD / d, n = Eigen::Vector3d::UnitY().cross(e);
+  Eigen::Vector3d C = B + along * e + off * n;
+  if ((B + along * e - off * n - Eigen::Vector3d(0.3, 0, 0.2)).norm() < (C - Eigen::Vector3d(0.3, 0, 0.2)).norm()) C = B + along * e - off * n;
+  EXPECT_NEAR((moved(q, q0, 2, Eigen::Vector3d(0.3, 0, 0.2)) - C).norm(), 0.0, 1e-10);
+  EXPECT_NEAR((moved(q, q0, 3, Eigen::Vector3d(0.3, 0, 0.2)) - C).norm(), 0.0, 1e-10);
+  EXPECT_NEAR((moved(q, q0, 2, Eigen::Vector3d(0.05, 0, 0.1)) - B).norm(), 0.0, 1e-10);
+  EXPECT_NEAR(rate_y(v, 1) - rate_y(v, 0), -1.5, 1e-12);
+  const json& a = model->initial_assembly;
+  ASSERT_FALSE(a.is_null());
+  EXPECT_LT(a["positions"]["phi_after"].get<double>(), 1e-12);
+  EXPECT_LT(a["bodies"]["crank"]["turned_rad"].get<double>(), 1e-12);
+  EXPECT_GT(a["bodies"]["rocker"]["turned_rad"].get<double>(), 0.05);
+}
+
+// two rates in a loop of one degree of freedom that do not fit its velocity equations
+TEST(InitialConditions, RatesThatNoMotionHasAreRefusedNamingTheJoints) {
+  json m = json::parse(kFourBar);
+  m["joints"][1]["initial_rate_rad_s"] = 3.0;
+  m["joints"][4]["initial_rate_rad_s"] = 3.0;  // the loop gives the rocker 1.2 rad/s relative to the frame, not 3
+  const io::JsonDoc doc = io::JsonDoc::parse(m.dump(), "fourbar.json");
+  Errors errors;
+  auto model = build_model(doc, doc.root(), errors);
+  ASSERT_FALSE(model);
+  ASSERT_FALSE(errors.empty());
+  const std::string msg = errors.messages()[0];
+  EXPECT_NE(msg.find("fourbar.json:"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("initial rates"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("A, D"), std::string::npos) << msg;
+  // the rate the loop allows for D (rocker relative to the frame, from the test above: 1.2) is accepted
+  m["joints"][4]["initial_rate_rad_s"] = 1.2;
+  const io::JsonDoc doc2 = io::JsonDoc::parse(m.dump(), "fourbar.json");
+  Errors errors2;
+  EXPECT_TRUE(build_model(doc2, doc2.root(), errors2)) << (errors2.empty() ? "" : errors2.messages()[0]);
+}
+
+// a held rate of a universal joint is a component of ω_i - ω_j in the basis of its two axes, each
+// turning with its own body, also where the axes are not orthogonal (the paper's are not)
+TEST(InitialConditions, AUniversalJointsHeldRatesAreComponentsInTheBasisOfItsAxes) {
+  core::HeldRotation h;
+  h.body_i = 0;
+  h.body_j = 1;
+  const Eigen::Vector3d si = Eigen::Vector3d(0.3, 0.2, 1.0).normalized(), sj = Eigen::Vector3d(0.1, 1.0, 0.4).normalized();
+  h.axes_local = {si, sj};
+  h.carrier = {0, 1};
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(14), v = Eigen::VectorXd::Zero(12);
+  const Eigen::Quaterniond Ri(Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()));
+  const Eigen::Quaterniond Rj(Eigen::AngleAxisd(-0.4, Eigen::Vector3d(0, 1, -1).normalized()));
+  q.segment<4>(3) << Ri.w(), Ri.x(), Ri.y(), Ri.z();
+  q.segment<4>(10) << Rj.w(), Rj.x(), Rj.y(), Rj.z();
+  const Eigen::Vector3d wj(0.2, -0.1, 0.5);  // body j's own rate: only the relative one counts
+  v.segment<3>(9) = wj;
+  v.segment<3>(3) = wj + 0.7 * (Ri * si) - 1.3 * (Rj * sj);
+  const Eigen::VectorXd w = core::held_rates(h, q, v);
+  ASSERT_EQ(w.size(), 2);
+  EXPECT_NEAR(w(0), 0.7, 1e-14);
+  EXPECT_NEAR(w(1), -1.3, 1e-14);
 }
 
 }  // namespace
