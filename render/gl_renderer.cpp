@@ -221,6 +221,13 @@ void Renderer::set_target(int width, int height, int msaa) {
   check("framebuffer creation");
 }
 
+std::pair<float, float> Renderer::legend_size(const std::vector<LegendEntry>& entries, int height, float* pad) {
+  ctx_.make_current();
+  const Overlay::Extent e = overlay_->legend_extent(entries, height);
+  if (pad) *pad = e.pad;
+  return {e.width, e.height};
+}
+
 Image Renderer::draw(const Frame& f) {
   ctx_.make_current();
   if (width_ == 0) throw Error("renderer: draw before set_target");

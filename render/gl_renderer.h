@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "render/gl_api.h"
@@ -29,6 +30,8 @@ class Renderer {
   int add_mesh(const Mesh& mesh);                 // uploads; returns the id DrawMesh::mesh refers to
   void set_target(int width, int height, int msaa);  // (re)creates the framebuffers when they change
   Image draw(const Frame& frame);
+  // the size of a frame's legend in an image of `height` rows (Overlay::legend_extent)
+  std::pair<float, float> legend_size(const std::vector<LegendEntry>& entries, int height, float* pad = nullptr);
 
   const std::string& vendor() const { return vendor_; }
   const std::string& renderer() const { return renderer_; }

@@ -45,12 +45,19 @@ ImU32 colour32(const Vec4& c) {
   return IM_COL32(b(c[0]), b(c[1]), b(c[2]), b(c[3]));
 }
 
-// the legend, top right: a swatch of each colour drawn as what it shows, then its label
-void draw_legend(ImDrawList* dl, ImFont* font, float size, const std::vector<LegendEntry>& entries, float width, float scale, float pad) {
+// the legend's box: margin, swatch, margin, the longest label, margin; a row per entry
+ImVec2 legend_box(ImFont* font, float size, const std::vector<LegendEntry>& entries, float pad) {
   const float row = std::round(size * 1.4f), sw = std::round(2.2f * size);
   float text_w = 0;
   for (const auto& e : entries) text_w = std::max(text_w, font->CalcTextSizeA(size, 1e9f, 0.0f, e.label.c_str()).x);
-  const float w = pad * 3 + sw + text_w, h = pad * 2 + row * static_cast<float>(entries.size());
+  return ImVec2(pad * 3 + sw + text_w, pad * 2 + row * static_cast<float>(entries.size()));
+}
+
+// the legend, top right: a swatch of each colour drawn as what it shows, then its label
+void draw_legend(ImDrawList* dl, ImFont* font, float size, const std::vector<LegendEntry>& entries, float width, float scale, float pad) {
+  const float row = std::round(size * 1.4f), sw = std::round(2.2f * size);
+  const ImVec2 box = legend_box(font, size, entries, pad);
+  const float w = box.x, h = box.y;
   const ImVec2 a(width - pad - w, pad), b(width - pad, pad + h);
   dl->AddRectFilled(a, b, IM_COL32(255, 255, 255, 220), size * 0.3f);
   dl->AddRect(a, b, IM_COL32(60, 60, 60, 255), size * 0.3f);
@@ -157,6 +164,17 @@ Overlay::~Overlay() {
   gl_.DeleteVertexArrays(1, &vao_);
   gl_.DeleteProgram(program_);
   ImGui::DestroyContext(ctx_);
+}
+
+Overlay::Extent Overlay::legend_extent(const std::vector<LegendEntry>& entries, int height) {
+  ImGuiContext* previous = ImGui::GetCurrentContext();
+  ImGui::SetCurrentContext(ctx_);
+  const float scale = static_cast<float>(height) / 720.0f;
+  const float size = std::max(12.0f, std::round(static_cast<float>(kLegendPx) * scale));
+  ensure_fonts({static_cast<int>(size)});
+  const ImVec2 box = legend_box(font(size), size, entries, std::max(6.0f, std::round(11.0f * scale)));
+  ImGui::SetCurrentContext(previous);
+  return {box.x, box.y, std::max(6.0f, std::round(11.0f * scale))};
 }
 
 void Overlay::draw(const Frame& frame, int width, int height) {

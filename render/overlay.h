@@ -25,6 +25,12 @@ class Overlay {
   // draws into the bound framebuffer: the frame's overlay lines (boxed, top left) and its placed
   // texts; text height scales with the image height
   void draw(const Frame& frame, int width, int height);
+  // the legend's box (width, height in px, its margin not counted) and its margin, as draw would
+  // set it in an image of `height` rows
+  struct Extent {
+    float width = 0, height = 0, pad = 0;
+  };
+  Extent legend_extent(const std::vector<LegendEntry>& entries, int height);
 
  private:
   // the fonts at these pixel sizes, building the atlas again when they are not those of the last frame

@@ -1,6 +1,8 @@
 // A strip of one camera over the snapshot times: panels side by side, each the snapshot at its
 // time labelled "t = ... s" (the layout of a paper's figure of snapshots), or one ghosted frame
-// with the earlier poses lighter (settings "strip": {"layout": "panels" | "ghosted"}).
+// with the earlier poses lighter (settings "strip": {"layout": "panels" | "ghosted"}). The
+// annotations are drawn in the first panel; a legend that would cover more than a fifth of it is
+// drawn instead as a key to the right of the panels.
 #pragma once
 #include <vector>
 

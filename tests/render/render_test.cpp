@@ -571,7 +571,8 @@ TEST(Camera, AnOrbitFollowsItsBodyAndTurnsAFixedOneStays) {
 
 // panels side by side: found as the runs of non-background columns of the decoded strip, each at
 // its place, each showing the foot at its own time (the projected centre-of-mass marker is dark in
-// it), each labelled at its top; the ghosted layout stays one snapshot-sized frame
+// it), each labelled at its top; a legend too large for the first panel in a key beside them; the
+// ghosted layout stays one snapshot-sized frame
 TEST(Strip, PanelsSideBySideEachShowsItsInstantAndItsTime) {
   Gl& gl = osmesa();
   RenderSettings s = synthetic::paper_settings();
@@ -587,10 +588,18 @@ TEST(Strip, PanelsSideBySideEachShowsItsInstantAndItsTime) {
   const fs::path out = out_dir();
   write_png(out / "strip.png", strip);
   const int gap = 3;  // 180 / 60
-  ASSERT_EQ(strip.width, gap + 3 * (240 + gap));
+  // the paper's legend would cover more than a fifth of a 240 x 180 panel: it is a key of its own
+  // right of the panels, as tall as a panel, holding the legend's ink
+  const int panels_w = gap + 3 * (240 + gap);
+  ASSERT_GT(strip.width, panels_w + gap + 100);
+  ASSERT_LT(strip.width, panels_w + 240);
   ASSERT_EQ(strip.height, gap + 180 + gap);
   const auto runs = content_columns(strip);
-  ASSERT_EQ(runs.size(), 3u) << "panels found by their background columns";
+  ASSERT_EQ(runs.size(), 4u) << "panels and the key found by their background columns";
+  EXPECT_EQ(runs[3].first, panels_w);
+  EXPECT_EQ(runs[3].second, strip.width - gap - 1);
+  EXPECT_GT(ink(strip, runs[3].first + 2, gap + 2, runs[3].second - 2, gap + 178), 300) << "the key holds the legend's text";
+  EXPECT_EQ(ink(plain, panels_w, 0, plain.width, plain.height), 0) << "without the overlay there is no key";
   std::vector<std::pair<int, int>> com_px;
   for (size_t k = 0; k < 3; ++k) {
     EXPECT_EQ(runs[k].first, gap + static_cast<int>(k) * (240 + gap));
@@ -603,16 +612,34 @@ TEST(Strip, PanelsSideBySideEachShowsItsInstantAndItsTime) {
     // the label "t = ... s" at the top centre: ink there that the unlabelled strip lacks
     const int x0 = runs[k].first + 60, x1 = runs[k].first + 180;
     EXPECT_GT(ink(strip, x0, gap, x1, gap + 30) - ink(plain, x0, gap, x1, gap + 30), 30) << "panel " << k << ": no time label";
-    // the legend, scale bar and triad only in the first panel: elsewhere only the label differs
-    const bool differs = ink(strip, x1, gap + 40, runs[k].second, gap + 180) != ink(plain, x1, gap + 40, runs[k].second, gap + 180);
+    // the scale bar (bottom left) only in the first panel: elsewhere only the label differs
+    const bool differs = ink(strip, runs[k].first, gap + 120, runs[k].first + 60, gap + 180) !=
+                         ink(plain, runs[k].first, gap + 120, runs[k].first + 60, gap + 180);
     EXPECT_EQ(differs, k == 0) << "panel " << k;
   }
   EXPECT_GT(std::hypot(com_px[2].first - com_px[0].first, com_px[2].second - com_px[0].second), 5) << "the panels show the same instant";
+  // the first panel's top right, where the legend would be, shows the scene as the plain strip does
+  // (only the time label differs, left of x1)
+  EXPECT_EQ(ink(strip, gap + 181, gap + 2, gap + 238, gap + 100), ink(plain, gap + 181, gap + 2, gap + 238, gap + 100));
+  // panels large enough for the legend (640 x 360: it covers about a tenth) keep it in the first
+  // panel, with no key
+  RenderSettings big = s;
+  big.strip_style.panel_width = 640;
+  big.strip_style.panel_height = 360;
+  const Image wide = draw_strip(*gl.r, scene, cam, times, big);
+  const int gap2 = 6;  // 360 / 60
+  EXPECT_EQ(wide.width, gap2 + 3 * (640 + gap2));
+  EXPECT_EQ(content_columns(wide).size(), 3u);
+  RenderSettings big_bare = big;
+  big_bare.overlay = false;
+  const Image wide_plain = draw_strip(*gl.r, scene, cam, times, big_bare);
+  EXPECT_GT(ink(wide, gap2 + 340, gap2 + 2, gap2 + 638, gap2 + 120) - ink(wide_plain, gap2 + 340, gap2 + 2, gap2 + 638, gap2 + 120), 300)
+      << "the legend in the first panel's top right";
   // columns: two per row
   RenderSettings two = s;
   two.strip_style.columns = 2;
   const Image grid = draw_strip(*gl.r, scene, cam, times, two);
-  EXPECT_EQ(grid.width, gap + 2 * (240 + gap));
+  EXPECT_EQ(grid.width, gap + 2 * (240 + gap) + (strip.width - panels_w));  // the key beside the grid
   EXPECT_EQ(grid.height, gap + 2 * (180 + gap));
   EXPECT_TRUE(white(grid, grid.width - gap - 120, grid.height - gap - 90)) << "the empty fourth place is background";
   // the onion-skin overlay as an option: one frame of the snapshot size
@@ -919,12 +946,12 @@ TEST(Run, WritesFramesStripsAndAVideoThatReadsBack) {
     EXPECT_EQ(img.width, 320);
     EXPECT_EQ(img.height, 180);
   }
-  for (const char* n : {"sagittal-strip.png", "transverse-strip.png"}) {  // three panels of 160 x 90, 2 px apart
-    ASSERT_TRUE(fs::exists(f / n)) << n;
+  for (const char* n : {"sagittal-strip.png", "transverse-strip.png"}) {  // three panels of 160 x 90, 2 px apart,
+    ASSERT_TRUE(fs::exists(f / n)) << n;                                   // and the legend's key beside them
     const Image img = read_png(f / n);
-    EXPECT_EQ(img.width, 2 + 3 * 162);
-    EXPECT_EQ(img.height, 2 + 92);
-    EXPECT_EQ(content_columns(img).size(), 3u) << n;
+    EXPECT_GT(img.width, 2 + 3 * 162 + 100);
+    EXPECT_GE(img.height, 2 + 92);
+    EXPECT_EQ(content_columns(img).size(), 4u) << n;
   }
   EXPECT_FALSE(fs::exists(d / "link-length/l0.0000/frames")) << "--study filter ignored";
   const VideoInfo v = probe_video(d / "free-motion/modified/video.webm");
