@@ -455,6 +455,12 @@ ImportResult import_mjcf(const fs::path& file, bool partial, const std::string& 
       res.notes.push_back(file.string() + ": geom " + (name_of(mjOBJ_GEOM, g).empty() ? std::to_string(g) : "\"" + name_of(mjOBJ_GEOM, g) + "\"") +
                           " of the world: talus draws its own floor; left out");
   auto body_name = [&](int b) { return name_of(mjOBJ_BODY, b).empty() ? "body" + std::to_string(b) : name_of(mjOBJ_BODY, b); };
+  // a body of the world for the joints to it (a hinge, slide or ball of a body of the worldbody):
+  // held by a ground_fixed joint, added after the others only where a joint needs it; MuJoCo
+  // reserves the name "world" for its worldbody, so no body of the file has it
+  const std::string world = "world";
+  bool world_used = false;
+  std::vector<json> dampers;  // joint_damper elements for the hinges' and balls' damping
   // joints of each body, relative to its parent
   for (int b = 1; b < m->nbody; ++b) {
     if (massless[static_cast<size_t>(b)] || is_link[static_cast<size_t>(b)]) continue;
@@ -484,14 +490,39 @@ ImportResult import_mjcf(const fs::path& file, bool partial, const std::string& 
       res.unmapped.push_back(file.string() + ":" + line_of("body", child) + ": <body name=\"" + child + "\">: its parent has no mass");
       continue;
     }
-    const std::string parent = p == 0 ? "" : body_name(p);
     const int t0 = m->jnt_type[adr];
     if (n == 1 && t0 == mjJNT_FREE) continue;  // a free body: no joint
-    if (p == 0) {
-      res.unmapped.push_back(file.string() + ":" + line_of("body", child) + ": <body name=\"" + child +
-                             "\">: joints to the world other than a free joint are not imported yet");
-      continue;
+    const std::string parent = p == 0 ? world : body_name(p);
+    // what a joint carries beyond its kinematics: damping becomes a joint_damper where it is the
+    // same about every direction the joint allows (a hinge, a ball); stiffness, armature, friction
+    // loss and limits have no talus equivalent and are named
+    const size_t unmapped_before = res.unmapped.size();
+    for (int k = 0; k < n; ++k) {
+      const int j = k == 0 ? adr : adr2;
+      const std::string where = file.string() + ":" + line_of("joint", name_of(mjOBJ_JOINT, j)) + ": <joint" +
+                                (name_of(mjOBJ_JOINT, j).empty() ? "" : " name=\"" + name_of(mjOBJ_JOINT, j) + "\"") + "> of body \"" + child + "\"";
+      const int dof = m->jnt_dofadr[j];
+      const int ndof = m->jnt_type[j] == mjJNT_BALL ? 3 : 1;
+      double damping = 0.0, armature = 0.0, friction = 0.0;
+      for (int q = dof; q < dof + ndof; ++q) {
+        damping = std::max(damping, m->dof_damping[q]);
+        armature = std::max(armature, m->dof_armature[q]);
+        friction = std::max(friction, m->dof_frictionloss[q]);
+      }
+      if (m->jnt_stiffness[j] > 0.0) res.unmapped.push_back(where + ": joint stiffness has no talus equivalent");
+      if (armature > 0.0) res.unmapped.push_back(where + ": armature has no talus equivalent");
+      if (friction > 0.0) res.unmapped.push_back(where + ": friction loss has no talus equivalent");
+      if (m->jnt_limited[j]) res.unmapped.push_back(where + ": joint limits have no talus equivalent");
+      if (damping > 0.0) {
+        if (n == 1 && (t0 == mjJNT_HINGE || t0 == mjJNT_BALL))
+          dampers.push_back({{"name", jname(j, child + "_joint") + "_damping"}, {"type", "joint_damper"}, {"reference_body", parent},
+                             {"moving_body", child}, {"coefficient_N_m_s", damping}});
+        else
+          res.unmapped.push_back(where + ": damping is imported only for a hinge or a ball alone in its body (as a joint_damper)");
+      }
     }
+    if (res.unmapped.size() != unmapped_before && !partial) continue;
+    if (p == 0) world_used = true;
     if (n == 1 && t0 == mjJNT_SLIDE) {
       joints.push_back({{"name", jname(adr, child + "_slide")}, {"type", "prismatic"}, {"body_i", child}, {"body_j", parent},
                         {"point_m", anchor(adr)}, {"axis", axis(adr)}});
@@ -550,8 +581,16 @@ ImportResult import_mjcf(const fs::path& file, bool partial, const std::string& 
                              "\" to the world is not imported yet");
     }
   }
+  if (world_used) {
+    // fixed: its mass and inertia move nothing; drawn, where it has no geoms, as a 5-mm sphere
+    // (the solid sphere of mass 1 kg and inertia 1e-5 kg·m²) at the world's origin
+    bodies.push_back({{"name", world}, {"mass_kg", 1.0}, {"inertia_kg_m2", json::array({1e-5, 1e-5, 1e-5})},
+                      {"position_m", json::array({0.0, 0.0, 0.0})}, {"euler_parameters", json::array({1.0, 0.0, 0.0, 0.0})}});
+    joints.push_back({{"name", world + "_fixed"}, {"type", "ground_fixed"}, {"body", world}});
+  }
   // spring-damper tendons
   json forces = json::array({{{"name", "gravity"}, {"type", "gravity"}}});
+  for (const json& dmp : dampers) forces.push_back(dmp);
   for (int k = 0; k < m->ntendon; ++k) {
     if (!spring_tendon(k)) continue;
     const int a = m->tendon_adr[k], s1 = m->wrap_objid[a], s2 = m->wrap_objid[a + 1];

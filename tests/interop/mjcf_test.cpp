@@ -324,10 +324,143 @@ TEST(Mjcf, ImportNamesTendonsAndActuatorsWithTheirLines) {
     EXPECT_NE(w.find("unmappable.xml:11: <spatial name=\"rope\">: only a spatial tendon straight between two sites on bodies"), std::string::npos) << w;
     EXPECT_NE(w.find("unmappable.xml:14: <motor name=\"m\">: actuators"), std::string::npos) << w;
   }
-  // with --partial, the rest comes over: a hinge to the world is not imported yet either, so
-  // the body is listed, and nothing is silently dropped
+  // with --partial, the rest comes over, the hinge to the world included (to a fixed body
+  // "world"), and nothing else is silently dropped
   const auto r = talus::interop::import_mjcf(xml, true);
-  EXPECT_EQ(r.unmapped.size(), 3u);
+  EXPECT_EQ(r.unmapped.size(), 2u);
+}
+
+// A hand-written MJCF arm as MuJoCo's users write them: a shoulder hinge to the world with
+// damping, an elbow hinge, a ball wrist, initial angles and rates in a keyframe. Imported, the
+// joints to the world hang on a fixed body "world" and the damping is a joint_damper; talus's run
+// of the imported model and MuJoCo's own RK4 of the original file give the same motion of the hand
+// (at two MuJoCo steps, both within 1e-9 m; without the dampers the arm moves otherwise)
+TEST(Mjcf, AnArmHingedToTheWorldWithDampingMovesAsInMujoco) {
+  const fs::path xml = scratch() / "arm.xml";
+  std::ofstream(xml) << R"(<mujoco model="arm">
+  <option gravity="0 0 -9.81"><flag contact="disable"/></option>
+  <worldbody>
+    <body name="upper" pos="0 0 1">
+      <joint name="shoulder" type="hinge" axis="0 1 0" damping="0.4"/>
+      <geom type="capsule" fromto="0 0 0 0.3 0 0" size="0.03" mass="1.2"/>
+      <body name="fore" pos="0.3 0 0">
+        <joint name="elbow" type="hinge" axis="0 0.6 0.8"/>
+        <geom type="capsule" fromto="0 0 0 0.25 0 0" size="0.025" mass="0.8"/>
+        <body name="hand" pos="0.25 0 0">
+          <joint name="wrist" type="ball" damping="0.01"/>
+          <geom type="box" pos="0.05 0 0" size="0.05 0.02 0.01" mass="0.3"/>
+        </body>
+      </body>
+    </body>
+  </worldbody>
+  <keyframe><key name="initial" qpos="0.3 -0.5 0.9800666 0.1986693 0 0" qvel="1 2 0.5 -1 0.3"/></keyframe>
+</mujoco>
+)";
+  const auto imported = talus::interop::import_mjcf(xml, false);
+  ASSERT_TRUE(imported.unmapped.empty());
+  const json& jm = imported.model;
+  ASSERT_EQ(jm["bodies"].back()["name"], "world");
+  bool fixed = false, shoulder = false;
+  for (const auto& j : jm["joints"]) {
+    fixed = fixed || (j["type"] == "ground_fixed" && j["body"] == "world");
+    shoulder = shoulder || (j["name"] == "shoulder" && j["body_j"] == "world" && j["type"] == "revolute");
+  }
+  EXPECT_TRUE(fixed && shoulder) << jm["joints"].dump();
+  int dampers = 0;
+  for (const auto& f : jm["forces"])
+    if (f["type"] == "joint_damper") ++dampers;
+  EXPECT_EQ(dampers, 2);
+  EXPECT_EQ(jm["observe"], "upper");
+
+  const std::string text = jm.dump(2);
+  const talus::io::JsonDoc doc = talus::io::JsonDoc::parse(text, (scratch() / "arm.json").string());
+  talus::runner::CaseSpec c;
+  c.study = "arm";
+  c.id = "imported";
+  c.horizon_s = 1.0;
+  c.report_step_s = 0.01;
+  c.solver.rtol = c.solver.atol = 1e-12;
+  c.model = doc.root();
+  const auto res = talus::runner::run_case(c, doc, true, c.horizon_s);
+  ASSERT_TRUE(res.ok) << res.error;
+  ASSERT_TRUE(res.initial_assembly.is_null()) << "the imported state holds as it is: " << res.initial_assembly.dump();
+  // the observed body (the first of the file, the upper arm): its centre of mass in both engines
+  const std::vector<Vector3d> ref = com_of(res.timeseries_csv);
+  auto mujoco = [&](double dt) {
+    char err[1000] = "";
+    mjModel* m = mj_loadXML(xml.c_str(), nullptr, err, sizeof err);
+    EXPECT_NE(m, nullptr) << err;
+    if (!m) return static_cast<double>(INFINITY);
+    m->opt.integrator = mjINT_RK4;
+    m->opt.timestep = dt;
+    mjData* d = mj_makeData(m);
+    mj_resetDataKeyframe(m, d, mj_name2id(m, mjOBJ_KEY, "initial"));
+    mj_forward(m, d);
+    const int upper = mj_name2id(m, mjOBJ_BODY, "upper");
+    double worst = 0.0;
+    const int per = static_cast<int>(std::lround(0.01 / dt));
+    for (size_t k = 0; k < ref.size(); ++k) {
+      if (k > 0)
+        for (int s = 0; s < per; ++s) mj_step(m, d);
+      mj_kinematics(m, d);
+      mj_comPos(m, d);
+      worst = std::max(worst, (Vector3d(d->xipos[3 * upper], d->xipos[3 * upper + 1], d->xipos[3 * upper + 2]) - ref[k]).norm());
+    }
+    mj_deleteData(d);
+    mj_deleteModel(m);
+    return worst;
+  };
+  const double coarse = mujoco(1e-4), fine = mujoco(5e-5);
+  std::printf("arm hinged to the world, damped: max |COM talus - COM MuJoCo| over 1 s = %.3e m (RK4 0.1 ms), %.3e m (50 us)\n", coarse, fine);
+  EXPECT_LT(coarse, 1e-9);
+  EXPECT_LT(fine, 1e-9);
+  // the damping matters: without the imported dampers talus's arm moves otherwise
+  json undamped = jm;
+  for (auto& f : undamped["forces"])
+    if (f["type"] == "joint_damper") f["enabled"] = false;
+  const talus::io::JsonDoc doc2 = talus::io::JsonDoc::parse(undamped.dump(2), (scratch() / "arm-undamped.json").string());
+  talus::runner::CaseSpec c2 = c;
+  c2.model = doc2.root();
+  const auto res2 = talus::runner::run_case(c2, doc2, true, c2.horizon_s);
+  ASSERT_TRUE(res2.ok) << res2.error;
+  const std::vector<Vector3d> free_arm = com_of(res2.timeseries_csv);
+  double apart = 0.0;
+  for (size_t k = 0; k < ref.size(); ++k) apart = std::max(apart, (free_arm[k] - ref[k]).norm());
+  EXPECT_GT(apart, 1e-3);
+  // the motion is not trivial: the upper arm's centre of mass travels
+  double travel = 0.0;
+  for (const auto& p : ref) travel = std::max(travel, (p - ref[0]).norm());
+  EXPECT_GT(travel, 0.05);
+}
+
+// what a joint carries that talus has no element for is named with its line, not dropped
+TEST(Mjcf, JointStiffnessArmatureFrictionAndLimitsAreNamed) {
+  const fs::path xml = scratch() / "joint-extras.xml";
+  std::ofstream(xml) << R"(<mujoco>
+  <option><flag contact="disable"/></option>
+  <worldbody>
+    <body name="a" pos="0 0 1">
+      <joint name="h" type="hinge" axis="0 1 0" stiffness="2" armature="0.01" frictionloss="0.1" range="-30 30" limited="true"/>
+      <geom type="sphere" size="0.1"/>
+      <body name="b" pos="0 0 -0.3">
+        <joint name="s" type="slide" axis="1 0 0" damping="3"/>
+        <geom type="sphere" size="0.05"/>
+      </body>
+    </body>
+  </worldbody>
+</mujoco>
+)";
+  try {
+    talus::interop::import_mjcf(xml, false);
+    ADD_FAILURE() << "imported what talus cannot carry";
+  } catch (const talus::ConfigError& e) {
+    const std::string w = e.what();
+    for (const char* what : {"joint-extras.xml:5: <joint name=\"h\"> of body \"a\": joint stiffness", "armature", "friction loss", "joint limits",
+                             "joint-extras.xml:8: <joint name=\"s\"> of body \"b\": damping is imported only for a hinge or a ball"})
+      EXPECT_NE(w.find(what), std::string::npos) << what << " in " << w;
+  }
+  const auto r = talus::interop::import_mjcf(xml, true);
+  EXPECT_EQ(r.unmapped.size(), 5u);
 }
 
 // a mesh file's vertices as the file has them (assimp, no post-processing but triangulation)
