@@ -460,6 +460,7 @@ ImportResult import_mjcf(const fs::path& file, bool partial, const std::string& 
   // reserves the name "world" for its worldbody, so no body of the file has it
   const std::string world = "world";
   bool world_used = false;
+  json world_at = json::array({0.0, 0.0, 0.0});  // the anchor of the first joint to it
   std::vector<json> dampers;  // joint_damper elements for the hinges' and balls' damping
   // joints of each body, relative to its parent
   for (int b = 1; b < m->nbody; ++b) {
@@ -522,7 +523,10 @@ ImportResult import_mjcf(const fs::path& file, bool partial, const std::string& 
       }
     }
     if (res.unmapped.size() != unmapped_before && !partial) continue;
-    if (p == 0) world_used = true;
+    if (p == 0 && !world_used) {
+      world_used = true;
+      world_at = anchor(adr);
+    }
     if (n == 1 && t0 == mjJNT_SLIDE) {
       joints.push_back({{"name", jname(adr, child + "_slide")}, {"type", "prismatic"}, {"body_i", child}, {"body_j", parent},
                         {"point_m", anchor(adr)}, {"axis", axis(adr)}});
@@ -582,10 +586,11 @@ ImportResult import_mjcf(const fs::path& file, bool partial, const std::string& 
     }
   }
   if (world_used) {
-    // fixed: its mass and inertia move nothing; drawn, where it has no geoms, as a 5-mm sphere
-    // (the solid sphere of mass 1 kg and inertia 1e-5 kg·m²) at the world's origin
+    // fixed: its mass and inertia move nothing; drawn as a 5-mm sphere (the solid sphere of mass
+    // 1 kg and inertia 1e-5 kg·m²) at the first joint to it, so that the cameras and the floor
+    // frame the model, not the world's origin
     bodies.push_back({{"name", world}, {"mass_kg", 1.0}, {"inertia_kg_m2", json::array({1e-5, 1e-5, 1e-5})},
-                      {"position_m", json::array({0.0, 0.0, 0.0})}, {"euler_parameters", json::array({1.0, 0.0, 0.0, 0.0})}});
+                      {"position_m", world_at}, {"euler_parameters", json::array({1.0, 0.0, 0.0, 0.0})}});
     joints.push_back({{"name", world + "_fixed"}, {"type", "ground_fixed"}, {"body", world}});
   }
   // spring-damper tendons

@@ -360,6 +360,7 @@ TEST(Mjcf, AnArmHingedToTheWorldWithDampingMovesAsInMujoco) {
   ASSERT_TRUE(imported.unmapped.empty());
   const json& jm = imported.model;
   ASSERT_EQ(jm["bodies"].back()["name"], "world");
+  EXPECT_EQ(jm["bodies"].back()["position_m"], json::array({0.0, 0.0, 1.0}));  // at the shoulder
   bool fixed = false, shoulder = false;
   for (const auto& j : jm["joints"]) {
     fixed = fixed || (j["type"] == "ground_fixed" && j["body"] == "world");
