@@ -221,11 +221,9 @@ void Renderer::set_target(int width, int height, int msaa) {
   check("framebuffer creation");
 }
 
-std::pair<float, float> Renderer::legend_size(const std::vector<LegendEntry>& entries, int height, float* pad) {
+Overlay::Extent Renderer::legend_extent(const std::vector<LegendEntry>& entries, int height) {
   ctx_.make_current();
-  const Overlay::Extent e = overlay_->legend_extent(entries, height);
-  if (pad) *pad = e.pad;
-  return {e.width, e.height};
+  return overlay_->legend_extent(entries, height);
 }
 
 Image Renderer::draw(const Frame& f) {

@@ -4,11 +4,11 @@
 #include <cstdint>
 #include <memory>
 #include <string>
-#include <utility>
 #include <vector>
 
 #include "render/gl_api.h"
 #include "render/mesh.h"
+#include "render/overlay.h"
 #include "render/scene.h"
 
 namespace talus::render {
@@ -17,8 +17,6 @@ struct Image {
   int width = 0, height = 0;
   std::vector<std::uint8_t> rgba;  // (height x width x 4), top row first
 };
-
-class Overlay;
 
 class Renderer {
  public:
@@ -30,8 +28,8 @@ class Renderer {
   int add_mesh(const Mesh& mesh);                 // uploads; returns the id DrawMesh::mesh refers to
   void set_target(int width, int height, int msaa);  // (re)creates the framebuffers when they change
   Image draw(const Frame& frame);
-  // the size of a frame's legend in an image of `height` rows (Overlay::legend_extent)
-  std::pair<float, float> legend_size(const std::vector<LegendEntry>& entries, int height, float* pad = nullptr);
+  // the box of a frame's legend and its margin in an image of `height` rows (Overlay::legend_extent)
+  Overlay::Extent legend_extent(const std::vector<LegendEntry>& entries, int height);
 
   const std::string& vendor() const { return vendor_; }
   const std::string& renderer() const { return renderer_; }

@@ -40,6 +40,13 @@ void main() { o_colour = v_colour * texture(u_tex, v_uv); }
 // text sizes in px at 720 rows
 constexpr double kOverlayPx = 22, kLegendPx = 17, kScalePx = 18, kTriadPx = 16;
 
+// a text size of `base` px at 720 rows in an image of `height` rows (12 px at the least), and the
+// margin of the boxes in it
+float text_px(double base, int height) {
+  return std::max(12.0f, std::round(static_cast<float>(base) * static_cast<float>(height) / 720.0f));
+}
+float margin_px(int height) { return std::max(6.0f, std::round(11.0f * static_cast<float>(height) / 720.0f)); }
+
 ImU32 colour32(const Vec4& c) {
   auto b = [](double v) { return static_cast<int>(std::lround(std::clamp(v, 0.0, 1.0) * 255)); };
   return IM_COL32(b(c[0]), b(c[1]), b(c[2]), b(c[3]));
@@ -169,12 +176,11 @@ Overlay::~Overlay() {
 Overlay::Extent Overlay::legend_extent(const std::vector<LegendEntry>& entries, int height) {
   ImGuiContext* previous = ImGui::GetCurrentContext();
   ImGui::SetCurrentContext(ctx_);
-  const float scale = static_cast<float>(height) / 720.0f;
-  const float size = std::max(12.0f, std::round(static_cast<float>(kLegendPx) * scale));
+  const float size = text_px(kLegendPx, height), pad = margin_px(height);
   ensure_fonts({static_cast<int>(size)});
-  const ImVec2 box = legend_box(font(size), size, entries, std::max(6.0f, std::round(11.0f * scale)));
+  const ImVec2 box = legend_box(font(size), size, entries, pad);
   ImGui::SetCurrentContext(previous);
-  return {box.x, box.y, std::max(6.0f, std::round(11.0f * scale))};
+  return {box.x, box.y, pad};
 }
 
 void Overlay::draw(const Frame& frame, int width, int height) {
@@ -184,7 +190,7 @@ void Overlay::draw(const Frame& frame, int width, int height) {
   io.DisplaySize = ImVec2(static_cast<float>(width), static_cast<float>(height));
   io.DeltaTime = 1.0f / 30.0f;
   const float scale = static_cast<float>(height) / 720.0f;
-  auto px = [&](double base) { return std::max(12.0f, std::round(static_cast<float>(base) * scale)); };
+  auto px = [&](double base) { return text_px(base, height); };
   std::set<int> sizes;  // every text size of this frame, rasterized at that size
   for (double base : {kOverlayPx, kLegendPx, kScalePx, kTriadPx}) sizes.insert(static_cast<int>(px(base)));
   for (const Text& t : frame.texts) sizes.insert(static_cast<int>(px(t.size_px)));
@@ -215,7 +221,7 @@ void Overlay::draw(const Frame& frame, int width, int height) {
     const float y = std::round(static_cast<float>(t.y) * static_cast<float>(height) - static_cast<float>(t.anchor_y) * ext.y);
     dl->AddText(font, size, ImVec2(x, y), colour32(t.colour), t.text.c_str());
   }
-  const float pad = std::max(6.0f, std::round(11.0f * scale));
+  const float pad = margin_px(height);
   if (!frame.legend.empty()) draw_legend(dl, font(px(kLegendPx)), px(kLegendPx), frame.legend, static_cast<float>(width), scale, pad);
   if (frame.scale_bar) {
     // a bar of 1, 2 or 5 x 10^n m at the target's depth, at most a fifth of the image wide

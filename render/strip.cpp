@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <tuple>
 
 namespace talus::render {
 
@@ -43,12 +42,11 @@ Image draw_strip(Renderer& r, const CaseScene& scene, const CameraSpec& camera, 
   Frame key;
   int key_w = 0, key_h = 0;
   if (!panels.empty() && !panels[0].legend.empty()) {
-    float pad = 0;
-    auto [w, h] = r.legend_size(panels[0].legend, L.panel_height, &pad);
-    if (w * h > 0.2f * static_cast<float>(L.panel_width) * static_cast<float>(L.panel_height)) {
-      key_h = std::max(L.panel_height, static_cast<int>(std::ceil(h + 2 * pad)));
-      if (key_h != L.panel_height) std::tie(w, h) = r.legend_size(panels[0].legend, key_h, &pad);
-      key_w = static_cast<int>(std::ceil(w + 2 * pad));
+    Overlay::Extent e = r.legend_extent(panels[0].legend, L.panel_height);
+    if (e.width * e.height > 0.2f * static_cast<float>(L.panel_width) * static_cast<float>(L.panel_height)) {
+      key_h = std::max(L.panel_height, static_cast<int>(std::ceil(e.height + 2 * e.pad)));
+      if (key_h != L.panel_height) e = r.legend_extent(panels[0].legend, key_h);
+      key_w = static_cast<int>(std::ceil(e.width + 2 * e.pad));
       key.legend = std::move(panels[0].legend);
       key.camera = panels[0].camera;
       panels[0].legend.clear();

@@ -309,8 +309,11 @@ std::optional<Model> build_model(const io::JsonDoc& doc, const json& model, Erro
   const double assemble_tol = 1e-12 * size;
   json report = json::object();
   bool changed = false;
-  std::string held_names;  // the joints whose angles or rates the file gives
-  for (const core::HeldRotation& h : held) held_names += (held_names.empty() ? "" : ", ") + h.joint;
+  std::string held_names, rate_names;  // the joints whose angles or rates the file gives; those with rates
+  for (const core::HeldRotation& h : held) {
+    held_names += (held_names.empty() ? "" : ", ") + h.joint;
+    if (!h.held_rates.empty()) rate_names += (rate_names.empty() ? "" : ", ") + h.joint;
+  }
   if (phi.size() && phi.norm() > assemble_tol) {
     const core::AssemblyResult a = core::assemble_positions(sys, q, assemble_tol, 50, held);
     if (!a.converged) {
@@ -351,11 +354,9 @@ std::optional<Model> build_model(const io::JsonDoc& doc, const json& model, Erro
   const double vtol = 1e-12 * std::max(1.0, v.norm());
   if ((D.rows() && (D * v + phit).norm() > vtol) || held_off > vtol) {
     const core::ProjectionResult p = core::project_velocities(sys, q, v, held);
-    bool any_rate = false;
-    for (const core::HeldRotation& h : held) any_rate = any_rate || !h.held_rates.empty();
-    if (any_rate && (p.dv_after > 1e-9 * std::max(1.0, v.norm()) || p.held_after > 1e-9 * std::max(1.0, v.norm()))) {
+    if (!rate_names.empty() && (p.dv_after > 1e-9 * std::max(1.0, v.norm()) || p.held_after > 1e-9 * std::max(1.0, v.norm()))) {
       errors.add(doc.where(Pointer("/joints")) + ": expected initial rates that the joints allow together, got rates of " +
-                 held_names + " that no motion has: |D v| = " + json(p.dv_after).dump() + " m/s, the rates " +
+                 rate_names + " that no motion has: |D v| = " + json(p.dv_after).dump() + " m/s, the rates " +
                  json(p.held_after).dump() + " rad/s off at best");
       return std::nullopt;
     }
